@@ -1,0 +1,93 @@
+"""The ``scanblock`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from surfacing import FitParams, ScanError, SectionParams
+
+from . import __version__
+
+
+def _add_scan_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scan", help="scan file: OBJ, PLY, STL, OFF, GLB/GLTF mesh or PLY/XYZ/CSV point cloud")
+    p.add_argument("--units", choices=["mm", "cm", "m", "in"], help="scan units (default: detected from stature)")
+    p.add_argument("--up", help="scan axis pointing up, e.g. +z or y (default: detected)")
+    p.add_argument("--facing", help="scan axis the subject faces, e.g. -y (default: detected)")
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="scanblock",
+        description="3D body scan to CAD-ready geometry: B-spline sections, landmarks, measurements, bodice block.",
+    )
+    ap.add_argument("--version", action="version", version=f"scanblock {__version__}")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+
+    for name, helptext in (("run", "the whole pipeline on one scan (today: sections and their picture)"),
+                           ("sections", "torso section curves from crotch to head top, as B-splines")):
+        p = sub.add_parser(name, help=helptext, description=helptext)
+        _add_scan_options(p)
+        p.add_argument("--out", required=True, help="output folder")
+        p.add_argument("--spacing", type=float, default=SectionParams().spacing_mm,
+                       help="distance between horizontal sections in mm (default %(default)s)")
+        p.add_argument("--knot-spacing", type=float, default=FitParams().knot_spacing_mm,
+                       help="arc length between B-spline knots in mm (default %(default)s)")
+        p.add_argument("--no-picture", action="store_true", help="skip sections.png")
+
+    p = sub.add_parser("info", help="units, frame and cleaning report of a scan")
+    _add_scan_options(p)
+    return ap
+
+
+def _cmd_sections(args) -> int:
+    from .pipeline import run_sections, write_sections
+
+    res = run_sections(args.scan, units=args.units, up=args.up, facing=args.facing,
+                       sections=SectionParams(spacing_mm=args.spacing),
+                       fit=FitParams(knot_spacing_mm=args.knot_spacing))
+    files = write_sections(res, args.out, picture=not args.no_picture)
+    s = res.scan
+    print(f"{s.source}: {res.scan.frame.units}, up {s.frame.up}, stature {s.stature:.1f} mm, "
+          f"{len(res.curves)} torso sections ({sum(c.bridged for c in res.curves)} bridged)")
+    for f in files:
+        print(f"wrote {f}")
+    return 0
+
+
+def _cmd_info(args) -> int:
+    import json
+
+    from surfacing import prepare_scan
+
+    s = prepare_scan(args.scan, units=args.units, up=args.up, facing=args.facing)
+    info = {"source": s.source, "vertices": len(s.vertices), "faces": 0 if s.faces is None else len(s.faces),
+            "stature_mm": round(s.stature, 2), "crotch_height_mm": round(s.crotch_height, 2),
+            "frame": s.frame.to_dict(), "cleaning": s.report.to_dict()}
+    print(json.dumps(info, indent=1))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status (2 on user errors)."""
+    ap = _parser()
+    args = ap.parse_args(argv)
+    if not args.command:
+        ap.print_help()
+        return 2
+    try:
+        if args.command in ("run", "sections"):
+            return _cmd_sections(args)
+        return _cmd_info(args)
+    except ScanError as exc:
+        msg = " ".join(str(exc).split())
+        print(f"scanblock: error: {msg}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # unwritable output folder and the like
+        print(f"scanblock: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,127 @@
+"""The pipeline: scan file in, result objects and files out."""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from surfacing import FitParams, Scan, SectionCurve, SectionParams, body_sections, prepare_scan
+
+from .output import atomic_write, write_json, write_text
+
+#: Version of the JSON files written by scanblock.
+SCHEMA_VERSION = "0.1"
+
+
+@dataclass(frozen=True, eq=False)
+class SectionsResult:
+    """The section stage's result: the canonical scan and its torso curves."""
+
+    scan: Scan
+    curves: list[SectionCurve]
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON-ready result; every curve also in the scan's own frame and units."""
+        fr = self.scan.frame
+        out = []
+        for c in self.curves:
+            d = c.to_dict()
+            d["height_mm"] = float(c.plane.origin[2])
+            ctrl = c.ctrl3d
+            d["control_points"] = ctrl.tolist()
+            d["control_points_scan"] = fr.to_scan(ctrl).tolist()
+            out.append(d)
+        return {
+            "schema": f"scanblock.sections/{SCHEMA_VERSION}",
+            "source": self.scan.source,
+            "units": fr.units,
+            "frame": fr.to_dict(),
+            "canonical_frame": "mm, Z up, floor z=0, subject facing -Y, subject's left +X",
+            "stature_mm": self.scan.stature,
+            "crotch_height_mm": self.scan.crotch_height,
+            "cleaning": self.scan.report.to_dict(),
+            "sections": out,
+        }
+
+
+def run_sections(path: str | os.PathLike, units: str | None = None, up: str | None = None,
+                 facing: str | None = None, sections: SectionParams = SectionParams(),
+                 fit: FitParams = FitParams()) -> SectionsResult:
+    """Load a scan and fit its torso sections from crotch to head top.
+
+    Raises:
+        surfacing.ScanError subclasses on user errors.
+    """
+    t0 = time.perf_counter()
+    scan = prepare_scan(path, units=units, up=up, facing=facing)
+    t1 = time.perf_counter()
+    _, curves = body_sections(scan, sections, fit)
+    t2 = time.perf_counter()
+    return SectionsResult(scan, curves, {"load_frame_s": t1 - t0, "sections_fit_s": t2 - t1})
+
+
+def sections_csv(result: SectionsResult) -> str:
+    """One row per torso section: height, girth, tape girth, bridged flag."""
+    rows = ["height_mm,girth_mm,tape_girth_mm,bridged,noise_mm"]
+    for c in result.curves:
+        rows.append(f"{c.plane.origin[2]:.2f},{c.girth:.2f},{c.tape_girth:.2f},{int(c.bridged)},{c.curve.noise:.3f}")
+    return "\n".join(rows) + "\n"
+
+
+def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 5) -> None:
+    """Front and side views of the torso curves over the scan, written as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    v = result.scan.vertices
+    sub = v[:: max(1, len(v) // 30000)]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 9), gridspec_kw={"width_ratios": [1, 1, 1]})
+    views = [(0, 2, "front (x, z)"), (1, 2, "side (y, z)")]
+    for ax, (i, j, title) in zip(axes[:2], views):
+        ax.scatter(sub[:, i], sub[:, j], s=0.2, c="0.8", rasterized=True)
+        for c in result.curves[::every]:
+            p = c.points3d(np.linspace(0, 1, 200))
+            ax.plot(p[:, i], p[:, j], lw=0.6, color="tab:red" if c.bridged else "tab:blue")
+        ax.set_aspect("equal")
+        ax.set_title(title)
+        ax.set_xlabel("mm")
+    ax = axes[2]
+    cmap = plt.get_cmap("viridis")
+    n = len(result.curves)
+    for k, c in enumerate(result.curves[:: max(1, n // 12)]):
+        p = c.curve.sample(300)
+        ax.plot(p[:, 0], p[:, 1], color=cmap(k / 12), lw=1.0, label=f"z={c.plane.origin[2]:.0f}")
+    ax.set_aspect("equal")
+    ax.set_title("top view (x, y), torso B-splines")
+    ax.legend(fontsize=6, loc="upper right")
+    fig.suptitle(f"{Path(result.scan.source).name}: {n} torso sections (blue; red = bridged over a hole)")
+    fig.tight_layout()
+
+    def w(tmp: str) -> None:
+        fig.savefig(tmp, dpi=110, format="png")
+
+    try:
+        atomic_write(path, w)
+    finally:
+        plt.close(fig)
+
+
+def write_sections(result: SectionsResult, out_dir: str | os.PathLike, picture: bool = True) -> list[Path]:
+    """Write sections.json, sections.csv and (optionally) sections.png."""
+    out = Path(out_dir)
+    data = result.to_dict()
+    csv = sections_csv(result)
+    files = [out / "sections.json", out / "sections.csv"]
+    write_json(files[0], data)
+    write_text(files[1], csv)
+    if picture:
+        files.append(out / "sections.png")
+        plot_sections(result, files[-1])
+    return files

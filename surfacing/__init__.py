@@ -1,0 +1,46 @@
+"""surfacing: scan in, smooth geometry out.
+
+Loading and cleaning scans, units and the canonical body frame, planar
+sections, periodic and open B-spline fits, curvature analysis, and exact
+conversion of the curves to geomdl and OpenCascade/build123d.
+"""
+
+from .cleaning import CleaningParams, CleaningReport
+from .curves import ClosedCurve, OpenCurve
+from .errors import (
+    CorruptScanError,
+    EmptyScanError,
+    NotAPersonError,
+    ParameterError,
+    ScanError,
+    ScanNotFoundError,
+    UnknownFormatError,
+)
+from .fitting import FitParams, estimate_noise
+from .frame import Frame, FrameParams, UNIT_SCALE, detect_frame
+from .interop import to_build123d, to_geomdl, to_occ_curve, to_occ_edge
+from .loading import MESH_FORMATS, POINT_FORMATS, RawScan, load_scan
+from .planes import Plane
+from .scan import Scan, ScanParams, prepare_scan
+from .sections import (
+    Loop,
+    Section,
+    SectionCurve,
+    SectionParams,
+    body_sections,
+    close_chains,
+    horizontal_sections,
+    plane_section,
+)
+from .slicing import Chains, slab_points, slice_mesh
+
+__all__ = [
+    "Chains", "CleaningParams", "CleaningReport", "ClosedCurve", "CorruptScanError",
+    "EmptyScanError", "FitParams", "Frame", "FrameParams", "Loop", "MESH_FORMATS",
+    "NotAPersonError", "OpenCurve", "POINT_FORMATS", "ParameterError", "Plane", "RawScan",
+    "Scan", "ScanError", "ScanNotFoundError", "ScanParams", "Section", "SectionCurve",
+    "SectionParams", "UNIT_SCALE", "UnknownFormatError", "body_sections", "close_chains",
+    "detect_frame", "estimate_noise", "horizontal_sections", "load_scan", "plane_section",
+    "prepare_scan", "slab_points", "slice_mesh", "to_build123d", "to_geomdl",
+    "to_occ_curve", "to_occ_edge",
+]

@@ -1,0 +1,207 @@
+"""Cleaning raw scans: invalid vertices, degenerate faces, stray components,
+and a scanner floor or platform.  Every step reports what it removed."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CleaningParams:
+    """Tunable thresholds of the cleaning steps.
+
+    Attributes:
+        stray_area_fraction: a mesh component with less than this fraction of
+            the largest component's area is stray (noise, eyes, floating bits).
+        stray_point_fraction: the same for point-cloud clusters, by point count.
+        cluster_voxel_mm: voxel edge used to cluster point clouds into components.
+        floor_search_mm: height above the lowest point searched for a platform.
+        floor_tolerance_mm: geometry within this height of the platform plane is
+            removed with it.
+        floor_min_area_mm2: a flat horizontal region larger than this at the
+            bottom is a platform (two soles are about 0.05 m^2).
+        floor_normal_z: faces whose unit normal has |z| above this are flat.
+    """
+
+    stray_area_fraction: float = 0.005
+    stray_point_fraction: float = 0.005
+    cluster_voxel_mm: float = 12.0
+    floor_search_mm: float = 60.0
+    floor_tolerance_mm: float = 4.0
+    floor_min_area_mm2: float = 1.5e5
+    floor_normal_z: float = 0.95
+
+
+@dataclass(frozen=True)
+class CleaningReport:
+    """What cleaning removed.  Counts refer to the raw scan."""
+
+    invalid_vertices: int = 0
+    degenerate_faces: int = 0
+    stray_components: int = 0
+    stray_vertices: int = 0
+    floor_removed: int = 0
+    floor_height: float | None = None
+    notes: tuple[str, ...] = field(default=())
+
+    def to_dict(self) -> dict:
+        """Plain JSON-ready dict."""
+        return {
+            "invalid_vertices": self.invalid_vertices,
+            "degenerate_faces": self.degenerate_faces,
+            "stray_components": self.stray_components,
+            "stray_vertices": self.stray_vertices,
+            "floor_removed": self.floor_removed,
+            "floor_height": self.floor_height,
+            "notes": list(self.notes),
+        }
+
+
+def compact(vertices: np.ndarray, faces: np.ndarray | None, keep_v: np.ndarray):
+    """Keep the vertices in mask ``keep_v`` and the faces that use only them."""
+    if faces is None:
+        return vertices[keep_v], None
+    fkeep = keep_v[faces].all(axis=1)
+    remap = np.full(len(vertices), -1, dtype=np.int64)
+    remap[keep_v] = np.arange(int(keep_v.sum()))
+    return vertices[keep_v], remap[faces[fkeep]]
+
+
+def remove_invalid(vertices: np.ndarray, faces: np.ndarray | None):
+    """Drop NaN/inf vertices, degenerate faces and unreferenced vertices.
+
+    Returns:
+        (vertices, faces, n_invalid_vertices, n_degenerate_faces)
+    """
+    finite = np.isfinite(vertices).all(axis=1)
+    n_bad = int((~finite).sum())
+    if faces is None:
+        return vertices[finite], None, n_bad, 0
+    faces = faces[finite[faces].all(axis=1)]
+    tri = vertices[faces]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    area2 = np.linalg.norm(cross, axis=1)
+    scale = max(float(np.ptp(vertices[finite], axis=0).max()) if finite.any() else 1.0, 1e-30)
+    ok = (
+        (faces[:, 0] != faces[:, 1])
+        & (faces[:, 1] != faces[:, 2])
+        & (faces[:, 0] != faces[:, 2])
+        & (area2 > 1e-12 * scale * scale)
+    )
+    n_deg = int((~ok).sum())
+    faces = faces[ok]
+    used = np.zeros(len(vertices), dtype=bool)
+    used[faces.ravel()] = True
+    v, f = compact(vertices, faces, used & finite)
+    return v, f, n_bad, n_deg
+
+
+def mesh_components(n_vertices: int, faces: np.ndarray) -> np.ndarray:
+    """Connected-component label of each vertex of a triangle mesh."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    a = np.concatenate([faces[:, 0], faces[:, 1]])
+    b = np.concatenate([faces[:, 1], faces[:, 2]])
+    g = coo_matrix((np.ones(len(a), dtype=np.int8), (a, b)), shape=(n_vertices, n_vertices))
+    return connected_components(g, directed=False)[1]
+
+
+def point_clusters(points: np.ndarray, voxel: float) -> np.ndarray:
+    """Cluster label of each point: connected occupied voxels (26-neighbourhood)."""
+    from scipy import ndimage
+
+    ijk = np.floor((points - points.min(axis=0)) / voxel).astype(np.int64)
+    shape = ijk.max(axis=0) + 1
+    if np.prod(shape) > 5e7:  # a huge sparse cloud: coarser grid
+        return point_clusters(points, voxel * 2.0)
+    grid = np.zeros(shape, dtype=bool)
+    grid[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = True
+    lab, _ = ndimage.label(grid, structure=np.ones((3, 3, 3)))
+    return lab[ijk[:, 0], ijk[:, 1], ijk[:, 2]] - 1
+
+
+def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams):
+    """Drop components much smaller than the largest one.
+
+    Returns:
+        (vertices, faces, n_components_removed, n_vertices_removed)
+    """
+    if len(vertices) == 0:
+        return vertices, faces, 0, 0
+    if faces is not None:
+        label = mesh_components(len(vertices), faces)
+        tri = vertices[faces]
+        area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+        size = np.bincount(label[faces[:, 0]], weights=area, minlength=label.max() + 1)
+        keep_comp = size >= params.stray_area_fraction * size.max()
+    else:
+        label = point_clusters(vertices, _voxel_in_units(vertices, params.cluster_voxel_mm))
+        size = np.bincount(label).astype(float)
+        keep_comp = size >= params.stray_point_fraction * size.max()
+    keep_v = keep_comp[label]
+    v, f = compact(vertices, faces, keep_v)
+    return v, f, int((~keep_comp).sum()), int((~keep_v).sum())
+
+
+def _voxel_in_units(points: np.ndarray, voxel_mm: float) -> float:
+    """Voxel edge in the cloud's own units, guessing the units from its extent."""
+    extent = float(np.ptp(points, axis=0).max())
+    for scale in (1.0, 10.0, 1000.0):
+        if 1200.0 <= extent * scale <= 2600.0:
+            return voxel_mm / scale
+    return extent / 150.0
+
+
+def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams):
+    """Remove a scanner floor or platform, in a frame with +Z up and mm units.
+
+    The platform is the largest flat horizontal region within
+    ``floor_search_mm`` of the lowest point, if it is larger than
+    ``floor_min_area_mm2``.
+
+    Returns:
+        (vertices, faces, n_removed, platform_height or None)
+    """
+    z = vertices[:, 2]
+    zmin = float(z.min())
+    low = z < zmin + params.floor_search_mm
+    if faces is not None:
+        fl = low[faces].all(axis=1)
+        tri = vertices[faces[fl]]
+        cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        nrm = np.linalg.norm(cross, axis=1)
+        flat = np.abs(cross[:, 2]) > params.floor_normal_z * np.maximum(nrm, 1e-30)
+        if not flat.any():
+            return vertices, faces, 0, None
+        zc = tri[flat, :, 2].mean(axis=1)
+        area = 0.5 * nrm[flat]
+    else:
+        zc = z[low]
+        # a point's share of a flat region: the cloud's mean area per point
+        xy = vertices[low][:, :2]
+        area = np.full(len(zc), _area_per_point(vertices))
+        del xy
+    bins = np.arange(zmin, zmin + params.floor_search_mm + 2.0, 2.0)
+    hist, edges = np.histogram(zc, bins=bins, weights=area)
+    k = int(np.argmax(hist))
+    if hist[k] < params.floor_min_area_mm2:
+        return vertices, faces, 0, None
+    sel = (zc >= edges[k]) & (zc < edges[k + 1])
+    plane_z = float(np.average(zc[sel], weights=area[sel]))
+    cut = plane_z + params.floor_tolerance_mm
+    keep_v = z > cut
+    v, f = compact(vertices, faces, keep_v)
+    return v, f, int((~keep_v).sum()), plane_z
+
+
+def _area_per_point(points: np.ndarray) -> float:
+    """Rough surface area per point of a cloud from its nearest-neighbour spacing."""
+    from scipy.spatial import cKDTree
+
+    sample = points[:: max(1, len(points) // 5000)]
+    dist, _ = cKDTree(points).query(sample, k=2)
+    s = float(np.median(dist[:, 1]))
+    return s * s

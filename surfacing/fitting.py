@@ -1,0 +1,399 @@
+"""Smoothing B-spline fits of section loops and profiles.
+
+Closed loops are fitted as periodic cubic P-splines (penalised regression
+splines, Eilers & Marx) on uniform knots: the points are resampled at uniform
+arc length, so the normal equations are circulant and are solved exactly with
+the FFT.  Open profiles use clamped knots and a generalised eigenbasis.  In
+both cases the penalty weight is not a constant: it follows from the noise
+variance estimated from the data itself (second differences of the raw points
+normal to the curve), so a clean scan keeps its detail and a noisy
+one is smoothed as much as its noise demands: the penalty weight is the
+largest whose residual stays within the noise budget (discrepancy principle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.interpolate import BSpline
+
+from .errors import ParameterError
+
+
+@dataclass(frozen=True)
+class FitParams:
+    """Tunable numbers of the B-spline fits.
+
+    Attributes:
+        knot_spacing_mm: target arc length between knots (sets the finest
+            detail a curve can hold).
+        min_knots, max_knots: bounds on the number of knot spans.
+        samples_per_span: resampled points per knot span.
+        penalty_order: order of the difference penalty on control points
+            (3 leaves circles and all low harmonics almost unbiased).
+        lambda_grid: log10 range and count of the penalty weights tried.
+        noise_factor: multiplies the estimated noise variance (1 = as measured).
+        parameter_window: points averaged when measuring arc length for the
+            curve parameter (damps parameter jitter from noise).
+        reparameterise: passes that re-measure each point's parameter on the
+            previous fit (0 = chord length only).
+        knot_quantum: knot counts are rounded to a multiple of this.
+        noise_tolerance_sd: the residual may exceed the noise estimate by this
+            many standard deviations of a chi-square residual (one per raw point).
+        min_noise_mm: floor of the noise estimate (mesh faceting, rounding).
+        seam_direction: the closed curve's parameter 0 is where the ray from
+            the loop centroid along this in-plane direction meets the loop.
+    """
+
+    knot_spacing_mm: float = 6.0
+    min_knots: int = 16
+    max_knots: int = 400
+    samples_per_span: int = 4
+    penalty_order: int = 4
+    lambda_grid: tuple[float, float, int] = (-6.0, 8.0, 57)
+    noise_factor: float = 1.0
+    parameter_window: int = 7
+    reparameterise: int = 1
+    knot_quantum: int = 8
+    noise_tolerance_sd: float = 2.0
+    min_noise_mm: float = 0.02
+    seam_direction: tuple[float, float] = (0.0, 1.0)
+
+    def __post_init__(self) -> None:
+        if self.knot_spacing_mm <= 0 or self.samples_per_span < 1 or self.min_knots < 4:
+            raise ParameterError("fit parameters must be positive (knot spacing, samples, knots >= 4)")
+        if self.penalty_order < 1:
+            raise ParameterError("penalty_order must be at least 1")
+
+
+def periodic_knots(k: int) -> np.ndarray:
+    """Extended uniform knot vector of a periodic cubic spline with k spans on [0, 1]."""
+    return np.arange(-3, k + 4, dtype=float) / k
+
+
+def periodic_coefficients(ctrl: np.ndarray) -> np.ndarray:
+    """Wrap k periodic control points into the k + 3 coefficients scipy needs."""
+    k = len(ctrl)
+    return ctrl[(np.arange(k + 3) - 3) % k]
+
+
+def _cardinal_weights(r: int) -> np.ndarray:
+    """Values of the cardinal cubic B-spline (support [0, 4]) at i / r, i < 4r."""
+    x = np.arange(4 * r) / r
+    t = np.arange(5, dtype=float)
+    return BSpline.basis_element(t, extrapolate=False)(x)
+
+
+@lru_cache(maxsize=64)
+def _periodic_system(k: int, r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sample indices and weights of B^T and the eigenvalues of B^T B.
+
+    With k uniform spans sampled r times each, column j of the design matrix
+    B is the cardinal B-spline at samples r*j ... r*j + 4r - 1 (mod k*r), so
+    B^T B is circulant and diagonal in the Fourier basis.
+    """
+    m = k * r
+    w = np.nan_to_num(_cardinal_weights(r))
+    idx = (r * np.arange(k)[:, None] + np.arange(4 * r)[None, :]) % m
+    col = np.zeros(k)
+    for shift in range(4):  # overlap of column 0 with column `shift`
+        if shift < k:
+            ov = float(np.sum(w[r * shift:] * w[: 4 * r - r * shift]))
+            col[shift % k] += ov
+            if shift:
+                col[(-shift) % k] += ov
+    beta = np.real(np.fft.fft(col))
+    return idx, w, beta
+
+
+def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0, gap: int = 2) -> float:
+    """Robust standard deviation of the scatter of ordered points normal to the curve.
+
+    Each point is compared with the average of its neighbours over
+    ``scale_mm`` of arc length, leaving out the ``gap`` nearest on each side
+    (mesh sections share vertices between neighbours, so their scatter is
+    correlated); the normal component of the difference is
+    noise (correlated or not, as long as it is finer than the scale) plus a
+    small constant curvature bias that the median absolute deviation ignores.
+    """
+    p = np.asarray(points, dtype=float)[:, :2]
+    n = len(p)
+    if n < 5:
+        return 0.0
+    seg = np.linalg.norm(np.diff(np.vstack([p, p[:1]]) if closed else p, axis=0), axis=1)
+    step = float(np.median(seg[seg > 0])) if np.any(seg > 0) else 0.0
+    if step <= 0:
+        return 0.0
+    w = int(max(5 + 2 * gap, min(n // 3, round(scale_mm / step))))
+    w += 1 - w % 2
+    kern = np.ones(w)
+    kern[w // 2 - gap: w // 2 + gap + 1] = 0.0  # leave out the point and its correlated neighbours
+    used = float(kern.sum())
+    kern /= used
+    if closed:
+        ext = np.vstack([p[-(w // 2):], p, p[: w // 2]])
+        avg = np.column_stack([np.convolve(ext[:, j], kern, mode="valid") for j in range(2)])
+        tan = np.roll(avg, -1, axis=0) - np.roll(avg, 1, axis=0)
+        d = p - avg
+    else:
+        if n < w + 2:
+            return 0.0
+        avg = np.column_stack([np.convolve(p[:, j], kern, mode="valid") for j in range(2)])
+        core = p[w // 2: n - w // 2]
+        tan = np.gradient(avg, axis=0)
+        d = core - avg
+    ln = np.linalg.norm(tan, axis=1)
+    ok = ln > 0
+    e = (tan[ok, 0] * d[ok, 1] - tan[ok, 1] * d[ok, 0]) / ln[ok]
+    if e.size < 3:
+        return 0.0
+    mad = np.median(np.abs(e - np.median(e)))
+    return float(1.4826 * mad * np.sqrt(used / (used + 1.0)))
+
+
+def _choose_lambda(ghat2: np.ndarray, beta: np.ndarray, delta: np.ndarray, sq_norm: float,
+                   target: float, grid: tuple[float, float, int]) -> float:
+    """The largest penalty weight whose residual stays within the noise budget.
+
+    This is the discrepancy principle (Reinsch's criterion for smoothing
+    splines): the smoothest curve that is statistically consistent with the
+    measured noise.
+
+    Args:
+        ghat2: (K,) squared norms of the right-hand side in a basis that
+            diagonalises both B^T B and the penalty, summed over coordinates.
+        beta, delta: (K,) eigenvalues of B^T B and of the penalty.
+        sq_norm: squared norm of the (centred) data.
+        target: the residual sum of squares the noise alone explains.
+        grid: log10 range and count of the weights tried.
+    """
+    lo, hi, n = grid
+    lams = np.max(beta) * 10.0 ** np.linspace(lo, hi, int(n))
+    den = beta[None, :] + lams[:, None] * delta[None, :]
+    rss = sq_norm - np.sum(ghat2[None, :] * (2.0 / den - beta[None, :] / den**2), axis=1)
+    ok = np.flatnonzero(rss <= target)
+    if ok.size == 0:
+        return float(lams[0])
+    i = int(ok.max())
+    if i + 1 < len(lams):  # interpolate the crossing in log(lambda)
+        r0, r1 = rss[i], rss[i + 1]
+        f = (target - r0) / (r1 - r0) if r1 > r0 else 0.0
+        return float(np.exp(np.log(lams[i]) + f * (np.log(lams[i + 1]) - np.log(lams[i]))))
+    return float(lams[i])
+
+
+@dataclass(frozen=True, eq=False)
+class PeriodicFit:
+    """Result of a closed fit: control points and the fit's diagnostics."""
+
+    ctrl: np.ndarray
+    noise: float
+    lam: float
+    rms: float
+
+
+def smooth_loop(points: np.ndarray, window: int) -> np.ndarray:
+    """Circular moving average of an ordered loop over ``window`` points."""
+    p = np.asarray(points, dtype=float)
+    if window <= 1 or len(p) <= 2 * window:
+        return p
+    kern = np.ones(window) / window
+    ext = np.vstack([p[-(window // 2):], p, p[: window - 1 - window // 2]])
+    return np.column_stack([np.convolve(ext[:, j], kern, mode="valid") for j in range(p.shape[1])])
+
+
+def resample_closed(points: np.ndarray, m: int, seam: np.ndarray | None = None,
+                    window: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Resample a closed polyline at m points of uniform arc length.
+
+    Args:
+        points: (N, 2) ordered loop (not repeating the first point).
+        m: number of samples.
+        seam: optional (2,) unit direction; sampling starts where the ray from
+            the polygon centroid along it crosses the loop.
+        window: the arc length is measured on a copy of the loop smoothed by a
+            circular moving average of this many points, so that noise does
+            not jitter the parameter (the samples still interpolate the raw
+            points).
+
+    Returns:
+        (samples, fraction of the way along its polyline segment of each
+        sample, parameter in [0, 1) of each input point)
+    """
+    p = np.asarray(points, dtype=float)
+    n = len(p)
+    q = smooth_loop(p, window)
+    qc = np.vstack([q, q[:1]])
+    seg = np.linalg.norm(np.diff(qc, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    total = float(s[-1])
+    s0 = 0.0
+    if seam is not None:
+        c = q.mean(axis=0)
+        d = qc - c
+        side = d[:, 0] * seam[1] - d[:, 1] * seam[0]
+        along = d @ seam
+        cross = np.flatnonzero(((side[:-1] <= 0) & (side[1:] > 0)) | ((side[:-1] > 0) & (side[1:] <= 0)))
+        if cross.size:
+            f = side[cross] / (side[cross] - side[cross + 1])
+            proj = along[cross] + f * (along[cross + 1] - along[cross])
+            j = int(np.argmax(proj))
+            s0 = float(s[cross[j]] + f[j] * seg[cross[j]])
+    target = (s0 + total * np.arange(m) / m) % total
+    idx = np.clip(np.searchsorted(s, target, side="right") - 1, 0, n - 1)
+    frac = np.where(seg[idx] > 0, (target - s[idx]) / np.where(seg[idx] > 0, seg[idx], 1.0), 0.0)
+    pc = np.vstack([p, p[:1]])
+    samples = pc[idx] + frac[:, None] * (pc[idx + 1] - pc[idx])
+    u_raw = np.mod(s[:-1] - s0, total) / total
+    return samples, frac, u_raw
+
+
+def _noise_rss(sigma: float, frac: np.ndarray, components: int) -> float:
+    """Residual sum of squares that noise alone puts into the resampled points.
+
+    Each sample interpolates two raw points a fraction ``frac`` apart, so it
+    carries ``frac**2 + (1 - frac)**2`` of their variance.  ``components`` is 2
+    when tangential scatter counts as much as the measured normal ``sigma``
+    (chord-length parameter), 1 when each point sits at its own foot
+    parameter so that only the normal scatter remains.
+    """
+    return components * sigma**2 * float(np.sum(frac**2 + (1.0 - frac) ** 2))
+
+
+def _solve_periodic(samp: np.ndarray, frac: np.ndarray, k: int, r: int, sigma: float,
+                    n_raw: int, params: FitParams, components: int) -> tuple[np.ndarray, float]:
+    """Penalised fit of k*r uniform samples; returns (control points, lambda)."""
+    idx, w, beta = _periodic_system(k, r)
+    mean = samp.mean(axis=0)
+    cen = samp - mean
+    g = np.einsum("kij,i->kj", cen[idx], w)
+    ghat = np.fft.fft(g, axis=0)
+    delta = (2.0 * np.sin(np.pi * np.arange(k) / k)) ** (2 * params.penalty_order)
+    ghat2 = np.sum(np.abs(ghat) ** 2, axis=1) / k
+    tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 / n_raw)
+    target = params.noise_factor * tol * _noise_rss(sigma, frac, components)
+    lam = _choose_lambda(ghat2, beta, delta, float(np.sum(cen**2)), target, params.lambda_grid)
+    c = np.real(np.fft.ifft(ghat / (beta + lam * delta)[:, None], axis=0)) + mean
+    return c, lam
+
+
+def _project_params(pts: np.ndarray, dense: np.ndarray, guess: np.ndarray, reach: int) -> np.ndarray:
+    """Index (fractional) of each point's foot on a densely sampled closed curve,
+    searched within ``reach`` samples of the guessed index."""
+    nd = len(dense)
+    off = np.arange(-reach, reach + 1)
+    cand = (np.round(guess).astype(np.int64)[:, None] + off[None, :]) % nd
+    d2 = np.sum((dense[cand] - pts[:, None, :]) ** 2, axis=2)
+    j = cand[np.arange(len(pts)), np.argmin(d2, axis=1)]
+    # refine on the chord to each neighbour
+    a, b, c = dense[(j - 1) % nd], dense[j], dense[(j + 1) % nd]
+    t_next = np.clip(np.einsum("ij,ij->i", pts - b, c - b) / np.maximum(np.sum((c - b) ** 2, axis=1), 1e-30), 0, 1)
+    t_prev = np.clip(np.einsum("ij,ij->i", pts - b, a - b) / np.maximum(np.sum((a - b) ** 2, axis=1), 1e-30), 0, 1)
+    return j + t_next - t_prev
+
+
+def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> PeriodicFit:
+    """Fit a periodic cubic smoothing B-spline to an ordered closed loop.
+
+    Two passes: a pilot fit on the (window-smoothed) chord-length parameter,
+    then a fit on the parameter of each point's foot on the pilot curve, which
+    removes the random-walk drift that noise puts into chord lengths.
+
+    Args:
+        points: (N, 2) ordered loop points in mm.
+        params: fit parameters.
+
+    Returns:
+        Control points (K, 2) on uniform knots, the noise estimate, the penalty
+        weight and the RMS normal residual at the raw points.
+    """
+    pts = np.asarray(points, dtype=float)
+    n = len(pts)
+    if n < 4:
+        raise ParameterError("a closed curve needs at least 4 points")
+    sm = smooth_loop(pts, params.parameter_window)
+    perim = float(np.linalg.norm(np.diff(np.vstack([sm, sm[:1]]), axis=0), axis=1).sum())
+    q = params.knot_quantum
+    k = int(np.clip(q * round(perim / params.knot_spacing_mm / q), params.min_knots, params.max_knots))
+    r = params.samples_per_span
+    m = k * r
+    seam = np.asarray(params.seam_direction, dtype=float)
+    seam = seam / np.linalg.norm(seam) if np.linalg.norm(seam) > 0 else None
+    sigma = max(estimate_noise(pts, closed=True), params.min_noise_mm)
+    samp, frac, u_raw = resample_closed(pts, m, seam, params.parameter_window)
+    c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params, components=2)
+    for _ in range(params.reparameterise):
+        spline = BSpline(periodic_knots(k), periodic_coefficients(c), 3, extrapolate="periodic")
+        nd = 8 * m
+        dense = spline(np.arange(nd) / nd)
+        seglen = np.linalg.norm(np.diff(np.vstack([dense, dense[:1]]), axis=0), axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(seglen)])
+        fi = _project_params(pts, dense, u_raw * nd, reach=max(8, nd // 32))
+        u_new = np.interp(np.mod(fi, nd), np.arange(nd + 1), cum) / cum[-1]
+        order = np.argsort(u_new, kind="stable")
+        us, ps = u_new[order], pts[order]
+        u_ext = np.concatenate([us - 1.0, us, us + 1.0])
+        p_ext = np.vstack([ps, ps, ps])
+        uj = np.arange(m) / m
+        j = np.clip(np.searchsorted(u_ext, uj, side="right") - 1, 0, len(u_ext) - 2)
+        du = u_ext[j + 1] - u_ext[j]
+        frac = np.where(du > 0, (uj - u_ext[j]) / np.where(du > 0, du, 1.0), 0.0)
+        samp = p_ext[j] + frac[:, None] * (p_ext[j + 1] - p_ext[j])
+        c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params, components=1)
+    spline = BSpline(periodic_knots(k), periodic_coefficients(c), 3, extrapolate="periodic")
+    res = spline(np.arange(m) / m) - samp
+    return PeriodicFit(ctrl=c, noise=sigma, lam=lam, rms=float(np.sqrt(np.mean(np.sum(res**2, axis=1)))))
+
+
+def clamped_knots(k: int) -> np.ndarray:
+    """Clamped uniform cubic knot vector with k spans on [0, 1]."""
+    inner = np.arange(k + 1, dtype=float) / k
+    return np.concatenate([[0.0] * 3, inner, [1.0] * 3])
+
+
+def fit_open(points: np.ndarray, params: FitParams = FitParams()) -> tuple[np.ndarray, np.ndarray, float]:
+    """Fit a clamped cubic smoothing B-spline to an ordered open polyline.
+
+    Args:
+        points: (N, D) ordered points.
+        params: fit parameters.
+
+    Returns:
+        (knots, control points (K+3, D), noise estimate)
+    """
+    pts = np.asarray(points, dtype=float)
+    if len(pts) < 4:
+        raise ParameterError("an open curve needs at least 4 points")
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    length = float(s[-1])
+    if length <= 0:
+        raise ParameterError("an open curve needs distinct points")
+    k = int(np.clip(round(length / params.knot_spacing_mm), 1, params.max_knots))
+    k = max(1, min(k, len(pts) // 2))
+    m = max(k * params.samples_per_span + 1, len(pts))
+    u = np.linspace(0.0, 1.0, m)
+    samp = np.column_stack([np.interp(u * length, s, pts[:, j]) for j in range(pts.shape[1])])
+    t = clamped_knots(k)
+    b = BSpline.design_matrix(u, t, 3).toarray()
+    n = b.shape[1]
+    q = min(params.penalty_order, n - 1)
+    d = np.diff(np.eye(n), n=q, axis=0)
+    a = b.T @ b
+    pen = d.T @ d
+    ll = np.linalg.cholesky(a + 1e-12 * np.trace(a) / n * np.eye(n))
+    li = np.linalg.inv(ll)
+    evals, evecs = np.linalg.eigh(li @ pen @ li.T)
+    evals = np.maximum(evals, 0.0)
+    mean = samp.mean(axis=0)
+    g = b.T @ (samp - mean)
+    ghat = evecs.T @ (li @ g)
+    sigma = max(estimate_noise(pts[:, :2] if pts.shape[1] >= 2 else pts, closed=False), params.min_noise_mm)
+    sq_norm = float(np.sum((samp - mean) ** 2))
+    tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 / len(pts))
+    target = params.noise_factor * tol * sigma**2 * m * (2.0 / 3.0) * 2.0
+    lam = _choose_lambda(np.sum(ghat**2, axis=1), np.ones(n), evals, sq_norm, target, params.lambda_grid)
+    c = li.T @ (evecs @ (ghat / (1.0 + lam * evals)[:, None])) + mean
+    return t, c, sigma

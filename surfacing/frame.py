@@ -1,0 +1,275 @@
+"""Units and body frame: from the scan's own frame to the canonical frame.
+
+Canonical frame (see DEVELOPERS.md): millimetres, Z up, floor at z = 0, the
+subject facing -Y, the subject's left at +X.  The map from the scan's frame is
+``p_canonical = scale * R @ p_scan + t`` with a proper rotation R; it is stored
+exactly so that every result can be carried back onto the original scan.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import NotAPersonError, ParameterError
+
+#: Millimetres per unit of every unit name accepted.
+UNIT_SCALE = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass(frozen=True)
+class FrameParams:
+    """Tunable numbers of units and frame detection.
+
+    Attributes:
+        stature_range_mm: plausible adult stature; used to detect units and to
+            reject geometry that is not a person.
+        detect_units: unit names tried, in order, when the units are not given.
+        torso_band: fractions of stature bounding the band whose horizontal
+            principal axes fix the yaw and whose centroid becomes x = y = 0.
+        feet_band: fractions of stature holding the feet (toes point forward).
+        shin_band: fractions of stature holding the lower legs.
+        min_aspect: stature over the largest horizontal extent; a standing
+            person is taller than wide.
+        leg_bands: fractions of stature where two separate legs are looked for.
+        leg_gap_mm: width of the empty strip between the legs that proves two legs.
+    """
+
+    stature_range_mm: tuple[float, float] = (1200.0, 2200.0)
+    detect_units: tuple[str, ...] = ("mm", "cm", "m")
+    torso_band: tuple[float, float] = (0.55, 0.75)
+    feet_band: tuple[float, float] = (0.0, 0.03)
+    shin_band: tuple[float, float] = (0.08, 0.14)
+    min_aspect: float = 1.5
+    leg_bands: tuple[float, ...] = (0.12, 0.2, 0.28)
+    leg_gap_mm: float = 6.0
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Similarity transform from the scan's frame to the canonical frame.
+
+    Attributes:
+        units: the scan's length unit.
+        up: the scan axis that points up, e.g. "+z" or "-y".
+        facing: the scan direction the subject faces (unit 3-vector, scan frame).
+        rotation: 3x3 proper rotation (row-major nested tuples).
+        scale: millimetres per scan unit.
+        translation: canonical-frame offset in mm.
+    """
+
+    units: str
+    up: str
+    facing: tuple[float, float, float]
+    rotation: tuple[tuple[float, float, float], ...]
+    scale: float
+    translation: tuple[float, float, float]
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """4x4 homogeneous matrix: scan coordinates -> canonical mm."""
+        m = np.eye(4)
+        m[:3, :3] = self.scale * np.asarray(self.rotation)
+        m[:3, 3] = self.translation
+        return m
+
+    def to_canonical(self, points: np.ndarray) -> np.ndarray:
+        """Map (N, 3) scan-frame points to canonical mm."""
+        r = np.asarray(self.rotation)
+        return self.scale * (np.asarray(points, dtype=float) @ r.T) + np.asarray(self.translation)
+
+    def to_scan(self, points: np.ndarray) -> np.ndarray:
+        """Map (N, 3) canonical points back to the scan's frame and units."""
+        r = np.asarray(self.rotation)
+        return ((np.asarray(points, dtype=float) - np.asarray(self.translation)) / self.scale) @ r
+
+    def vector_to_scan(self, vectors: np.ndarray) -> np.ndarray:
+        """Map canonical direction vectors to the scan frame (no translation)."""
+        return np.asarray(vectors, dtype=float) @ np.asarray(self.rotation)
+
+    def to_dict(self) -> dict:
+        """JSON-ready description, including the 4x4 matrix and its inverse."""
+        return {
+            "units": self.units,
+            "up": self.up,
+            "facing": list(self.facing),
+            "scale_mm_per_unit": self.scale,
+            "scan_to_canonical": self.matrix.tolist(),
+            "canonical_to_scan": np.linalg.inv(self.matrix).tolist(),
+        }
+
+
+def parse_axis(text: str) -> np.ndarray:
+    """Parse an axis name such as "z", "+y", "-x" into a unit vector."""
+    t = str(text).strip().lower()
+    sign = -1.0 if t.startswith("-") else 1.0
+    t = t.lstrip("+-")
+    if t not in _AXES:
+        raise ParameterError(f"axis must be one of x, y, z with optional sign, got {text!r}")
+    v = np.zeros(3)
+    v[_AXES[t]] = sign
+    return v
+
+
+def _axis_name(v: np.ndarray) -> str:
+    i = int(np.argmax(np.abs(v)))
+    return ("+" if v[i] > 0 else "-") + "xyz"[i]
+
+
+def _weights(vertices: np.ndarray, faces: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Sample points and weights for area-weighted statistics."""
+    if faces is None or len(faces) == 0:
+        return vertices, np.ones(len(vertices))
+    tri = vertices[faces]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    return tri.mean(axis=1), area
+
+
+def _rotation_to_z(up: np.ndarray) -> np.ndarray:
+    """The proper axis-permutation rotation taking unit axis ``up`` to +Z."""
+    i = int(np.argmax(np.abs(up)))
+    s = float(np.sign(up[i]))
+    if i == 2:
+        return np.diag([1.0, s, s])  # +z: identity; -z: half turn about x
+    if i == 1:  # quarter turn about x
+        return np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -s], [0.0, s, 0.0]])
+    return np.array([[0.0, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, 0.0]])  # about y
+
+
+def resolve_units(extent: float, units: str | None, params: FrameParams) -> str:
+    """Pick the scan units: the given ones, or those giving an adult stature."""
+    lo, hi = params.stature_range_mm
+    if units is not None:
+        u = units.lower()
+        if u not in UNIT_SCALE:
+            raise ParameterError(f"units must be one of {', '.join(UNIT_SCALE)}, got {units!r}")
+        return u
+    for u in params.detect_units:
+        if lo <= extent * UNIT_SCALE[u] <= hi:
+            return u
+    raise NotAPersonError(
+        f"not a standing person: the height {extent:.4g} (scan units) is no adult stature "
+        f"({lo:.0f}-{hi:.0f} mm) in {', '.join(params.detect_units)}; pass --units if it is"
+    )
+
+
+def detect_frame(
+    vertices: np.ndarray,
+    faces: np.ndarray | None = None,
+    units: str | None = None,
+    up: str | None = None,
+    facing: str | None = None,
+    params: FrameParams = FrameParams(),
+) -> Frame:
+    """Find units, up axis and facing direction of a scan of a standing person.
+
+    Args:
+        vertices: (N, 3) scan-frame points.
+        faces: triangles, or None for a point cloud (then points weigh equally).
+        units, up, facing: explicit overrides ("mm"/"cm"/"m"/"in"; "+z", "-y"...).
+        params: detection thresholds.
+
+    Returns:
+        The frame; ``frame.to_canonical(vertices)`` gives the canonical body.
+
+    Raises:
+        ParameterError, NotAPersonError.
+    """
+    pts, w = _weights(vertices, faces)
+    if up is not None:
+        up_v = parse_axis(up)
+    else:
+        ext = np.ptp(vertices, axis=0)
+        i = int(np.argmax(ext))
+        # The body's surface-area centroid lies above mid-height (torso, arms
+        # and head above; only the legs below).
+        c = np.average(pts[:, i], weights=w)
+        mid = 0.5 * (vertices[:, i].min() + vertices[:, i].max())
+        up_v = np.zeros(3)
+        up_v[i] = 1.0 if c >= mid else -1.0
+    height_axis = int(np.argmax(np.abs(up_v)))
+    extent = float(np.ptp(vertices[:, height_axis]))
+    u = resolve_units(extent, units, params)
+    scale = UNIT_SCALE[u]
+    r0 = _rotation_to_z(up_v)
+    p = scale * (pts @ r0.T)
+    v = scale * (vertices @ r0.T)
+    zmin = float(v[:, 2].min())
+    stature = float(v[:, 2].max()) - zmin
+    rel = (p[:, 2] - zmin) / stature
+
+    band = (rel >= params.torso_band[0]) & (rel <= params.torso_band[1])
+    if band.sum() < 3:
+        raise NotAPersonError("not a standing person: no torso found at mid height")
+    bw = w[band]
+    bxy = p[band, :2]
+    centre = np.average(bxy, axis=0, weights=bw)
+
+    if facing is not None:
+        f_scan = parse_axis(facing)
+        f = f_scan @ r0.T
+        if abs(f[2]) > 0.5:
+            raise ParameterError("the facing direction cannot be the up axis")
+        front = f[:2] / np.linalg.norm(f[:2])
+    else:
+        d = bxy - centre
+        cov = (d * bw[:, None]).T @ d / bw.sum()
+        evals, evecs = np.linalg.eigh(cov)
+        ap = evecs[:, 0]  # smallest spread: anterior-posterior axis
+        feet = (rel >= params.feet_band[0]) & (rel <= params.feet_band[1])
+        shin = (rel >= params.shin_band[0]) & (rel <= params.shin_band[1])
+        if feet.sum() == 0 or shin.sum() == 0:
+            raise NotAPersonError("not a standing person: no feet and lower legs found")
+        fy = np.average(p[feet, :2], axis=0, weights=w[feet]) @ ap
+        sy = np.average(p[shin, :2], axis=0, weights=w[shin]) @ ap
+        front = ap if fy >= sy else -ap  # toes reach forward of the shins
+    # canonical: front -> -Y, so +Y = -front, +X = (+Y) x (+Z) ... left = (-front) x up
+    back = -front
+    x_axis = np.array([back[1], -back[0]])  # rotate "back" by -90 deg: subject's left
+    r_yaw = np.array([[x_axis[0], x_axis[1], 0.0], [back[0], back[1], 0.0], [0.0, 0.0, 1.0]])
+    rot = r_yaw @ r0
+    c3 = r_yaw @ np.array([centre[0], centre[1], zmin])
+    trans = -c3
+    facing_scan = tuple(float(x) for x in (np.array([front[0], front[1], 0.0]) @ r0))
+    frame = Frame(
+        units=u,
+        up=_axis_name(up_v),
+        facing=facing_scan,
+        rotation=tuple(tuple(float(x) for x in row) for row in rot),
+        scale=scale,
+        translation=tuple(float(x) for x in trans),
+    )
+    return frame
+
+
+def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> None:
+    """Raise NotAPersonError unless canonical ``vertices`` look like a standing person.
+
+    Checks the stature, that the body is taller than wide, and that two legs
+    stand apart at one of the ``leg_bands`` heights.
+    """
+    z = vertices[:, 2]
+    stature = float(z.max() - z.min())
+    lo, hi = params.stature_range_mm
+    if not lo <= stature <= hi:
+        raise NotAPersonError(
+            f"not a standing person: stature {stature:.0f} mm is outside {lo:.0f}-{hi:.0f} mm"
+        )
+    width = float(np.ptp(vertices[:, :2], axis=0).max())
+    if stature < params.min_aspect * width:
+        raise NotAPersonError(
+            f"not a standing person: {stature:.0f} mm tall but {width:.0f} mm wide"
+        )
+    for f in params.leg_bands:
+        zc = z.min() + f * stature
+        sl = vertices[np.abs(z - zc) < 0.02 * stature]
+        if len(sl) < 10:
+            continue
+        x = np.sort(sl[:, 0])
+        gaps = np.diff(x)
+        centre = np.abs(0.5 * (x[1:] + x[:-1])) < 0.15 * width
+        if np.any(gaps[centre] > params.leg_gap_mm):
+            return
+    raise NotAPersonError("not a standing person: no two separate legs found")

@@ -1,0 +1,84 @@
+"""Exact conversion of fitted curves to geomdl and to OpenCascade / build123d.
+
+No refitting: the same degree, knots and control points are handed over.
+The CAD kernel (OCP, build123d) is imported only when these functions run.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .curves import ClosedCurve, OpenCurve
+from .fitting import periodic_coefficients, periodic_knots
+
+_OCC_PERIODIC_SHIFT = 3  # scipy's first span uses c[-3..0]; OCCT starts at its pole 1
+
+
+def _ctrl3d(curve: ClosedCurve | OpenCurve, plane=None) -> np.ndarray:
+    c = np.asarray(curve.ctrl, dtype=float)
+    if plane is not None:
+        return plane.to_world(c)
+    if c.shape[1] == 2:
+        return np.column_stack([c, np.zeros(len(c))])
+    return c
+
+
+def to_geomdl(curve: ClosedCurve | OpenCurve, plane=None):
+    """The curve as a ``geomdl.BSpline.Curve`` (3D; 2D curves lie in ``plane``
+    or in z = 0).  A periodic curve becomes the equivalent unclamped curve
+    with its first three control points repeated."""
+    from geomdl import BSpline as GBSpline
+
+    pts = _ctrl3d(curve, plane)
+    g = GBSpline.Curve(normalize_kv=False)
+    g.degree = 3
+    if isinstance(curve, ClosedCurve):
+        g.ctrlpts = periodic_coefficients(pts).tolist()
+        g.knotvector = periodic_knots(len(pts)).tolist()
+    else:
+        g.ctrlpts = pts.tolist()
+        g.knotvector = np.asarray(curve.knots, dtype=float).tolist()
+    return g
+
+
+def to_occ_curve(curve: ClosedCurve | OpenCurve, plane=None):
+    """The curve as an OpenCascade ``Geom_BSplineCurve`` (periodic when closed)."""
+    from OCP.Geom import Geom_BSplineCurve
+    from OCP.gp import gp_Pnt
+    from OCP.TColgp import TColgp_Array1OfPnt
+    from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+
+    pts = _ctrl3d(curve, plane)
+    if isinstance(curve, ClosedCurve):
+        pts = np.roll(pts, _OCC_PERIODIC_SHIFT, axis=0)
+        k = len(pts)
+        knots = np.arange(k + 1) / k
+        mults = np.ones(k + 1, dtype=int)
+        periodic = True
+    else:
+        t = np.asarray(curve.knots, dtype=float)
+        knots, mults = np.unique(t, return_counts=True)
+        periodic = False
+    poles = TColgp_Array1OfPnt(1, len(pts))
+    for i, p in enumerate(pts, start=1):
+        poles.SetValue(i, gp_Pnt(*map(float, p)))
+    kn = TColStd_Array1OfReal(1, len(knots))
+    mu = TColStd_Array1OfInteger(1, len(knots))
+    for i, (a, m) in enumerate(zip(knots, mults), start=1):
+        kn.SetValue(i, float(a))
+        mu.SetValue(i, int(m))
+    return Geom_BSplineCurve(poles, kn, mu, 3, periodic)
+
+
+def to_occ_edge(curve: ClosedCurve | OpenCurve, plane=None):
+    """The curve as an OpenCascade ``TopoDS_Edge``."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge
+
+    return BRepBuilderAPI_MakeEdge(to_occ_curve(curve, plane)).Edge()
+
+
+def to_build123d(curve: ClosedCurve | OpenCurve, plane=None):
+    """The curve as a ``build123d.Edge``."""
+    from build123d import Edge
+
+    return Edge(to_occ_edge(curve, plane))

@@ -1,0 +1,328 @@
+"""Planar sections of a scan: loops per plane, gap bridging, the torso loop,
+and their B-spline curves."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from .curves import ClosedCurve
+from .errors import ParameterError
+from .fitting import FitParams
+from .planes import Plane
+from .scan import Scan
+from .slicing import slab_points, slice_mesh
+
+
+@dataclass(frozen=True)
+class SectionParams:
+    """Tunable numbers of sectioning.
+
+    Attributes:
+        spacing_mm: distance between horizontal sections (the study: 2 mm).
+        min_loop_points: loops with fewer points are dropped as noise.
+        min_loop_length_mm: loops shorter than this are dropped as noise.
+        slab_mm: thickness of the slab of a point cloud taken as one section.
+        cluster_mm: points of a point-cloud slab closer than this belong to one loop.
+        torso_reference: fraction of stature where the torso loop is first
+            identified (the loop around the body axis), then tracked.
+    """
+
+    spacing_mm: float = 2.0
+    min_loop_points: int = 8
+    min_loop_length_mm: float = 30.0
+    slab_mm: float = 2.0
+    cluster_mm: float = 15.0
+    torso_reference: float = 0.65
+
+    def __post_init__(self) -> None:
+        if not self.spacing_mm > 0:
+            raise ParameterError(f"section spacing must be positive, got {self.spacing_mm}")
+        if not self.slab_mm > 0 or not self.cluster_mm > 0:
+            raise ParameterError("slab and cluster sizes must be positive")
+
+
+@dataclass(frozen=True, eq=False)
+class Loop:
+    """One closed loop of a section, in the plane's 2D coordinates.
+
+    Attributes:
+        points: (N, 2) ordered points, counter-clockwise, first not repeated.
+        bridged: the scan had a hole here; gaps were closed with straight spans.
+        gap_mm: total length of the bridging spans.
+        label: "torso", "arm_left", "arm_right", "leg_left", "leg_right" or "other".
+    """
+
+    points: np.ndarray
+    bridged: bool = False
+    gap_mm: float = 0.0
+    label: str = "other"
+
+    @cached_property
+    def area(self) -> float:
+        """Enclosed area (mm^2)."""
+        x, y = self.points[:, 0], self.points[:, 1]
+        return float(0.5 * abs(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)))
+
+    @cached_property
+    def centroid(self) -> np.ndarray:
+        """Mean of the loop's points."""
+        return self.points.mean(axis=0)
+
+    @cached_property
+    def length(self) -> float:
+        """Polyline length (mm)."""
+        return float(np.linalg.norm(np.diff(np.vstack([self.points, self.points[:1]]), axis=0), axis=1).sum())
+
+    def contains(self, xy) -> bool:
+        """True if the 2D point lies inside the loop (even-odd rule)."""
+        x, y = float(xy[0]), float(xy[1])
+        p = self.points
+        q = np.roll(p, -1, axis=0)
+        cond = (p[:, 1] > y) != (q[:, 1] > y)
+        xi = p[:, 0] + (y - p[:, 1]) * (q[:, 0] - p[:, 0]) / np.where(q[:, 1] != p[:, 1], q[:, 1] - p[:, 1], 1.0)
+        return bool(np.count_nonzero(cond & (x < xi)) % 2)
+
+
+@dataclass(frozen=True, eq=False)
+class SectionCurve:
+    """A fitted section curve: a 2D B-spline in a plane.
+
+    Attributes:
+        plane: the section plane.
+        curve: the periodic B-spline in plane coordinates.
+        label: the loop's label.
+        bridged: the loop crossed a hole in the scan.
+    """
+
+    plane: Plane
+    curve: ClosedCurve
+    label: str = "torso"
+    bridged: bool = False
+
+    @property
+    def girth(self) -> float:
+        """Contour length of the curve (mm)."""
+        return self.curve.length
+
+    @property
+    def tape_girth(self) -> float:
+        """Girth as a tape measure takes it: convex-hull perimeter (mm)."""
+        return self.curve.tape_length
+
+    def points3d(self, u) -> np.ndarray:
+        """World points of the curve at parameters u."""
+        return self.plane.to_world(self.curve(u))
+
+    @property
+    def ctrl3d(self) -> np.ndarray:
+        """Control points in world coordinates (the curve is affine-invariant)."""
+        return self.plane.to_world(self.curve.ctrl)
+
+    def to_dict(self) -> dict:
+        """JSON-ready description: plane, periodic knots and control points."""
+        return {
+            "label": self.label,
+            "bridged": self.bridged,
+            "plane": self.plane.to_dict(),
+            "degree": 3,
+            "periodic": True,
+            "knots": self.curve.knots.tolist(),
+            "control_points_2d": self.curve.ctrl.tolist(),
+            "girth_mm": self.girth,
+            "tape_girth_mm": self.tape_girth,
+            "noise_mm": self.curve.noise,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Section:
+    """All loops of one plane, with the torso loop identified."""
+
+    plane: Plane
+    loops: tuple[Loop, ...] = field(default=())
+
+    @property
+    def torso(self) -> Loop | None:
+        """The torso loop, or None."""
+        for lp in self.loops:
+            if lp.label == "torso":
+                return lp
+        return None
+
+    def fit(self, label: str = "torso", params: FitParams = FitParams()) -> SectionCurve | None:
+        """Fit the loop with the given label as a periodic B-spline."""
+        for lp in self.loops:
+            if lp.label == label:
+                return SectionCurve(self.plane, ClosedCurve.fit(lp.points, params), label, lp.bridged)
+        return None
+
+
+def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -> list[Loop]:
+    """Turn the chains of one plane into closed, counter-clockwise loops.
+
+    Open chains (cut through a hole in the scan) are joined end to start with
+    the nearest open chain (possibly themselves) by a straight span, greedily,
+    and flagged as bridged.
+    """
+    loops: list[Loop] = []
+    open_ = [p for p, c in chains if not c and len(p) >= 2]
+    for pts, closed in chains:
+        if closed:
+            loops.append(Loop(pts))
+    while open_:
+        cur = open_.pop(0)
+        gap = 0.0
+        bridged = True
+        while True:
+            end = cur[-1]
+            self_gap = float(np.linalg.norm(cur[0] - end))
+            if open_:
+                d = [float(np.linalg.norm(o[0] - end)) for o in open_]
+                j = int(np.argmin(d))
+                if d[j] < self_gap:
+                    gap += d[j]
+                    cur = np.vstack([cur, open_.pop(j)])
+                    continue
+            gap += self_gap
+            break
+        loops.append(Loop(cur, bridged=bridged, gap_mm=gap))
+    out = []
+    for lp in loops:
+        p = lp.points
+        if len(p) < params.min_loop_points or lp.length < params.min_loop_length_mm:
+            continue
+        x, y = p[:, 0], p[:, 1]
+        if np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) < 0:
+            p = p[::-1].copy()
+        out.append(Loop(p, lp.bridged, lp.gap_mm, lp.label))
+    return out
+
+
+def _order_cloud_loops(pts2: np.ndarray, params: SectionParams) -> list[Loop]:
+    """Split the 2D points of a point-cloud slab into loops and order each.
+
+    Clusters are connected components of the ``cluster_mm`` neighbourhood
+    graph; each cluster is ordered by angle about its centroid (valid for the
+    star-shaped outlines of torso, arm and neck sections).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    if len(pts2) < params.min_loop_points:
+        return []
+    pairs = cKDTree(pts2).query_pairs(params.cluster_mm, output_type="ndarray")
+    n = len(pts2)
+    g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, lab = connected_components(g, directed=False)
+    loops = []
+    for k in np.unique(lab):
+        p = pts2[lab == k]
+        if len(p) < params.min_loop_points:
+            continue
+        c = p.mean(axis=0)
+        order = np.argsort(np.arctan2(p[:, 1] - c[1], p[:, 0] - c[0]), kind="stable")
+        p = p[order]
+        # merge near-duplicate points of the slab (same angle, stacked in depth)
+        keep = np.concatenate([[True], np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-6])
+        lp = Loop(p[keep])
+        if lp.length >= params.min_loop_length_mm:
+            loops.append(lp)
+    return loops
+
+
+def _plane_family_loops(scan: Scan, normal: np.ndarray, offsets: np.ndarray, xdir: np.ndarray,
+                        params: SectionParams) -> list[tuple[Plane, list[Loop]]]:
+    """Loops of every plane x . normal = offset."""
+    planes = [Plane.make(normal * off, normal, xdir) for off in offsets]
+    out = []
+    if scan.is_point_cloud:
+        slabs = slab_points(scan.vertices, normal, offsets, params.slab_mm)
+        for pl, pts in zip(planes, slabs):
+            out.append((pl, _order_cloud_loops(pl.to_local(pts), params)))
+        return out
+    chains = slice_mesh(scan.vertices, scan.faces, normal, offsets)
+    for pl, ch in zip(planes, chains.by_plane(len(offsets))):
+        out.append((pl, close_chains([(pl.to_local(p), c) for p, c in ch], params)))
+    return out
+
+
+def _label_side(lp: Loop, torso: Loop, kind: str) -> Loop:
+    side = "left" if lp.centroid[0] > torso.centroid[0] else "right"
+    return Loop(lp.points, lp.bridged, lp.gap_mm, f"{kind}_{side}")
+
+
+def horizontal_sections(scan: Scan, z_from: float, z_to: float,
+                        params: SectionParams = SectionParams()) -> list[Section]:
+    """Horizontal sections every ``params.spacing_mm`` from ``z_from`` to ``z_to``.
+
+    The torso loop is the one around the body axis at ``torso_reference``
+    of stature (or the plane nearest it), tracked plane to plane by the
+    nearest centroid; other loops are arms above the crotch, legs below.
+
+    Returns:
+        One Section per height, ascending.
+    """
+    if z_to < z_from:
+        raise ParameterError(f"section range is empty: {z_from} > {z_to}")
+    z = np.arange(z_from, z_to + 1e-9, params.spacing_mm)
+    fam = _plane_family_loops(scan, np.array([0.0, 0.0, 1.0]), z, np.array([1.0, 0.0, 0.0]), params)
+    labelled: list[list[Loop]] = [list(lps) for _, lps in fam]
+    ref = int(np.argmin(np.abs(z - params.torso_reference * scan.stature)))
+    nonempty = [i for i, l in enumerate(labelled) if l]
+    if nonempty:
+        ref = min(nonempty, key=lambda i: abs(i - ref))
+        axis = np.zeros(2)
+        first = [lp for lp in labelled[ref] if lp.contains(axis)]
+        start = first[0] if first else max(labelled[ref], key=lambda lp: lp.area)
+        torso_of: dict[int, Loop] = {ref: start}
+        for rng in (range(ref + 1, len(z)), range(ref - 1, -1, -1)):
+            prev = start
+            for i in rng:
+                if not labelled[i]:
+                    continue
+                inside = [lp for lp in labelled[i] if lp.contains(prev.centroid)]
+                pool = inside or labelled[i]
+                best = min(pool, key=lambda lp: np.linalg.norm(lp.centroid - prev.centroid) - 1e-6 * lp.area)
+                torso_of[i] = best
+                prev = best
+        for i, lps in enumerate(labelled):
+            t = torso_of.get(i)
+            if t is None:
+                continue
+            kind = "leg" if z[i] < scan.crotch_height else "arm"
+            labelled[i] = [Loop(lp.points, lp.bridged, lp.gap_mm, "torso") if lp is t
+                           else _label_side(lp, t, kind) for lp in lps]
+    return [Section(pl, tuple(lps)) for (pl, _), lps in zip(fam, labelled)]
+
+
+def plane_section(scan: Scan, plane: Plane, params: SectionParams = SectionParams()) -> Section:
+    """Section by one arbitrary plane; the loop around the plane's origin (or
+    nearest to it) is labelled "torso"."""
+    n = np.asarray(plane.normal)
+    (pl0, loops), = _plane_family_loops(scan, n, np.array([plane.offset]), np.asarray(plane.xdir), params)
+    # express in the given plane's own origin
+    shift = plane.to_local(pl0.to_world(np.zeros((1, 2))))[0]
+    loops = [Loop(lp.points + shift, lp.bridged, lp.gap_mm) for lp in loops]
+    if loops:
+        inside = [lp for lp in loops if lp.contains((0.0, 0.0))]
+        t = inside[0] if inside else min(loops, key=lambda lp: np.linalg.norm(lp.centroid))
+        loops = [Loop(lp.points, lp.bridged, lp.gap_mm, "torso" if lp is t else "other") for lp in loops]
+    return Section(plane, tuple(loops))
+
+
+def body_sections(scan: Scan, params: SectionParams = SectionParams(),
+                  fit: FitParams | None = FitParams()) -> tuple[list[Section], list[SectionCurve]]:
+    """Horizontal sections from the crotch to the top of the head, and the
+    B-spline fits of their torso loops (pass ``fit=None`` to skip fitting)."""
+    secs = horizontal_sections(scan, scan.crotch_height + params.spacing_mm, scan.stature - 0.5, params)
+    curves: list[SectionCurve] = []
+    if fit is not None:
+        for s in secs:
+            c = s.fit("torso", fit)
+            if c is not None:
+                curves.append(c)
+    return secs, curves
