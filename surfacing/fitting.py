@@ -41,7 +41,9 @@ class FitParams:
             previous fit (0 = chord length only).
         knot_quantum: knot counts are rounded to a multiple of this.
         noise_tolerance_sd: the residual may exceed the noise estimate by this
-            many standard deviations of a chi-square residual (one per raw point).
+            many standard deviations of a chi-square residual.
+        noise_correlation: raw points per independent noise value (neighbouring
+            mesh-section points share vertices, so their scatter is correlated).
         min_noise_mm: floor of the noise estimate (mesh faceting, rounding).
         seam_direction: the closed curve's parameter 0 is where the ray from
             the loop centroid along this in-plane direction meets the loop.
@@ -58,6 +60,7 @@ class FitParams:
     reparameterise: int = 1
     knot_quantum: int = 8
     noise_tolerance_sd: float = 2.0
+    noise_correlation: float = 3.0
     min_noise_mm: float = 0.02
     seam_direction: tuple[float, float] = (0.0, 1.0)
 
@@ -108,49 +111,55 @@ def _periodic_system(k: int, r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return idx, w, beta
 
 
+def _leave_out_kernel(half: int, gap: int, degree: int) -> np.ndarray:
+    """Weights predicting a point from neighbours at offsets gap < |s| <= half by a
+    local least-squares polynomial of the given degree (centre weight 0)."""
+    s = np.arange(-half, half + 1)
+    use = np.abs(s) > gap
+    vander = np.vander(s[use].astype(float), degree + 1, increasing=True)
+    w = np.zeros(len(s))
+    w[use] = np.linalg.pinv(vander)[0]
+    return w
+
+
 def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0, gap: int = 2) -> float:
     """Robust standard deviation of the scatter of ordered points normal to the curve.
 
-    Each point is compared with the average of its neighbours over
-    ``scale_mm`` of arc length, leaving out the ``gap`` nearest on each side
+    Each point is predicted from its neighbours within ``scale_mm`` of arc
+    length by a local cubic, leaving out the ``gap`` nearest on each side
     (mesh sections share vertices between neighbours, so their scatter is
-    correlated); the normal component of the difference is
-    noise (correlated or not, as long as it is finer than the scale) plus a
-    small constant curvature bias that the median absolute deviation ignores.
+    correlated).  The normal component of the prediction error is noise: the
+    cubic follows the outline's own shape, and the median absolute deviation
+    ignores the rare sharp feature.
     """
     p = np.asarray(points, dtype=float)[:, :2]
     n = len(p)
-    if n < 5:
+    if n < 2 * gap + 8:
         return 0.0
     seg = np.linalg.norm(np.diff(np.vstack([p, p[:1]]) if closed else p, axis=0), axis=1)
     step = float(np.median(seg[seg > 0])) if np.any(seg > 0) else 0.0
     if step <= 0:
         return 0.0
-    w = int(max(5 + 2 * gap, min(n // 3, round(scale_mm / step))))
-    w += 1 - w % 2
-    kern = np.ones(w)
-    kern[w // 2 - gap: w // 2 + gap + 1] = 0.0  # leave out the point and its correlated neighbours
-    used = float(kern.sum())
-    kern /= used
+    half = int(max(gap + 4, min(n // 4, round(0.5 * scale_mm / step))))
+    w = _leave_out_kernel(half, gap, 3)
     if closed:
-        ext = np.vstack([p[-(w // 2):], p, p[: w // 2]])
-        avg = np.column_stack([np.convolve(ext[:, j], kern, mode="valid") for j in range(2)])
-        tan = np.roll(avg, -1, axis=0) - np.roll(avg, 1, axis=0)
-        d = p - avg
+        ext = np.vstack([p[-half:], p, p[:half]])
+        core = p
     else:
-        if n < w + 2:
+        if n < 2 * half + 3:
             return 0.0
-        avg = np.column_stack([np.convolve(p[:, j], kern, mode="valid") for j in range(2)])
-        core = p[w // 2: n - w // 2]
-        tan = np.gradient(avg, axis=0)
-        d = core - avg
+        ext = p
+        core = p[half: n - half]
+    pred = np.column_stack([np.convolve(ext[:, j], w[::-1], mode="valid") for j in range(2)])
+    tan = np.gradient(pred, axis=0)
+    d = core - pred
     ln = np.linalg.norm(tan, axis=1)
     ok = ln > 0
     e = (tan[ok, 0] * d[ok, 1] - tan[ok, 1] * d[ok, 0]) / ln[ok]
     if e.size < 3:
         return 0.0
     mad = np.median(np.abs(e - np.median(e)))
-    return float(1.4826 * mad * np.sqrt(used / (used + 1.0)))
+    return float(1.4826 * mad / np.sqrt(1.0 + float(np.sum(w**2))))
 
 
 def _choose_lambda(ghat2: np.ndarray, beta: np.ndarray, delta: np.ndarray, sq_norm: float,
@@ -272,7 +281,7 @@ def _solve_periodic(samp: np.ndarray, frac: np.ndarray, k: int, r: int, sigma: f
     ghat = np.fft.fft(g, axis=0)
     delta = (2.0 * np.sin(np.pi * np.arange(k) / k)) ** (2 * params.penalty_order)
     ghat2 = np.sum(np.abs(ghat) ** 2, axis=1) / k
-    tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 / n_raw)
+    tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 * params.noise_correlation / n_raw)
     target = params.noise_factor * tol * _noise_rss(sigma, frac, components)
     lam = _choose_lambda(ghat2, beta, delta, float(np.sum(cen**2)), target, params.lambda_grid)
     c = np.real(np.fft.ifft(ghat / (beta + lam * delta)[:, None], axis=0)) + mean

@@ -204,8 +204,8 @@ def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -
 def _order_cloud_loops(pts2: np.ndarray, params: SectionParams) -> list[Loop]:
     """Split the 2D points of a point-cloud slab into loops and order each.
 
-    Clusters are connected components of the ``cluster_mm`` neighbourhood
-    graph; each cluster is ordered by angle about its centroid (valid for the
+    Clusters are connected components of the neighbourhood graph with radius
+    ``cluster_mm`` (or four median point spacings, if larger); each cluster is ordered by angle about its centroid (valid for the
     star-shaped outlines of torso, arm and neck sections).
     """
     from scipy.sparse import coo_matrix
@@ -214,7 +214,10 @@ def _order_cloud_loops(pts2: np.ndarray, params: SectionParams) -> list[Loop]:
 
     if len(pts2) < params.min_loop_points:
         return []
-    pairs = cKDTree(pts2).query_pairs(params.cluster_mm, output_type="ndarray")
+    tree = cKDTree(pts2)
+    nn = tree.query(pts2, k=2)[0][:, 1]
+    radius = max(params.cluster_mm, 4.0 * float(np.median(nn)))
+    pairs = tree.query_pairs(radius, output_type="ndarray")
     n = len(pts2)
     g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
     _, lab = connected_components(g, directed=False)
