@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .frame import face_cross
+
 
 @dataclass(frozen=True)
 class CleaningParams:
@@ -59,30 +61,34 @@ class CleaningReport:
         }
 
 
-def compact(vertices: np.ndarray, faces: np.ndarray | None, keep_v: np.ndarray):
-    """Keep the vertices in mask ``keep_v`` and the faces that use only them."""
+def compact(vertices: np.ndarray, faces: np.ndarray | None, keep_v: np.ndarray,
+            cross: np.ndarray | None = None):
+    """Keep the vertices in mask ``keep_v`` and the faces that use only them.
+
+    Returns:
+        (vertices, faces, cross) with ``cross`` (per-face data) filtered alike.
+    """
     if faces is None:
-        return vertices[keep_v], None
+        return vertices[keep_v], None, None
     fkeep = keep_v[faces].all(axis=1)
     remap = np.full(len(vertices), -1, dtype=np.int64)
     remap[keep_v] = np.arange(int(keep_v.sum()))
-    return vertices[keep_v], remap[faces[fkeep]]
+    return vertices[keep_v], remap[faces[fkeep]], (None if cross is None else cross[fkeep])
 
 
 def remove_invalid(vertices: np.ndarray, faces: np.ndarray | None):
     """Drop NaN/inf vertices, degenerate faces and unreferenced vertices.
 
     Returns:
-        (vertices, faces, n_invalid_vertices, n_degenerate_faces)
+        (vertices, faces, face_cross, n_invalid_vertices, n_degenerate_faces)
     """
     finite = np.isfinite(vertices).all(axis=1)
     n_bad = int((~finite).sum())
     if faces is None:
-        return vertices[finite], None, n_bad, 0
+        return vertices[finite], None, None, n_bad, 0
     faces = faces[finite[faces].all(axis=1)]
-    tri = vertices[faces]
-    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    area2 = np.linalg.norm(cross, axis=1)
+    cross = face_cross(vertices, faces)
+    area2 = np.sqrt(np.einsum("ij,ij->i", cross, cross))
     scale = max(float(np.ptp(vertices[finite], axis=0).max()) if finite.any() else 1.0, 1e-30)
     ok = (
         (faces[:, 0] != faces[:, 1])
@@ -94,8 +100,8 @@ def remove_invalid(vertices: np.ndarray, faces: np.ndarray | None):
     faces = faces[ok]
     used = np.zeros(len(vertices), dtype=bool)
     used[faces.ravel()] = True
-    v, f = compact(vertices, faces, used & finite)
-    return v, f, n_bad, n_deg
+    v, f, cr = compact(vertices, faces, used & finite, cross[ok])
+    return v, f, cr, n_bad, n_deg
 
 
 def mesh_components(n_vertices: int, faces: np.ndarray) -> np.ndarray:
@@ -123,18 +129,19 @@ def point_clusters(points: np.ndarray, voxel: float) -> np.ndarray:
     return lab[ijk[:, 0], ijk[:, 1], ijk[:, 2]] - 1
 
 
-def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams):
+def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams,
+                 cross: np.ndarray | None = None):
     """Drop components much smaller than the largest one.
 
     Returns:
-        (vertices, faces, n_components_removed, n_vertices_removed)
+        (vertices, faces, face_cross, n_components_removed, n_vertices_removed)
     """
     if len(vertices) == 0:
-        return vertices, faces, 0, 0
+        return vertices, faces, cross, 0, 0
     if faces is not None:
         label = mesh_components(len(vertices), faces)
-        tri = vertices[faces]
-        area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+        cr = face_cross(vertices, faces) if cross is None else cross
+        area = 0.5 * np.sqrt(np.einsum("ij,ij->i", cr, cr))
         size = np.bincount(label[faces[:, 0]], weights=area, minlength=label.max() + 1)
         keep_comp = size >= params.stray_area_fraction * size.max()
     else:
@@ -142,8 +149,8 @@ def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
         size = np.bincount(label).astype(float)
         keep_comp = size >= params.stray_point_fraction * size.max()
     keep_v = keep_comp[label]
-    v, f = compact(vertices, faces, keep_v)
-    return v, f, int((~keep_comp).sum()), int((~keep_v).sum())
+    v, f, cr = compact(vertices, faces, keep_v, cross if faces is None else cr)
+    return v, f, cr, int((~keep_comp).sum()), int((~keep_v).sum())
 
 
 def _voxel_in_units(points: np.ndarray, voxel_mm: float) -> float:
@@ -155,7 +162,8 @@ def _voxel_in_units(points: np.ndarray, voxel_mm: float) -> float:
     return extent / 150.0
 
 
-def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams):
+def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams,
+                 cross: np.ndarray | None = None):
     """Remove a scanner floor or platform, in a frame with +Z up and mm units.
 
     The platform is the largest flat horizontal region within
@@ -170,13 +178,13 @@ def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     low = z < zmin + params.floor_search_mm
     if faces is not None:
         fl = low[faces].all(axis=1)
-        tri = vertices[faces[fl]]
-        cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        nrm = np.linalg.norm(cross, axis=1)
-        flat = np.abs(cross[:, 2]) > params.floor_normal_z * np.maximum(nrm, 1e-30)
+        ff = faces[fl]
+        cr = face_cross(vertices, ff) if cross is None else cross[fl]
+        nrm = np.linalg.norm(cr, axis=1)
+        flat = np.abs(cr[:, 2]) > params.floor_normal_z * np.maximum(nrm, 1e-30)
         if not flat.any():
             return vertices, faces, 0, None
-        zc = tri[flat, :, 2].mean(axis=1)
+        zc = z[ff[flat]].mean(axis=1)
         area = 0.5 * nrm[flat]
     else:
         zc = z[low]
@@ -193,7 +201,7 @@ def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     plane_z = float(np.average(zc[sel], weights=area[sel]))
     cut = plane_z + params.floor_tolerance_mm
     keep_v = z > cut
-    v, f = compact(vertices, faces, keep_v)
+    v, f, _ = compact(vertices, faces, keep_v)
     return v, f, int((~keep_v).sum()), plane_z
 
 

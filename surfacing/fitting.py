@@ -35,10 +35,12 @@ class FitParams:
             (3 leaves circles and all low harmonics almost unbiased).
         lambda_grid: log10 range and count of the penalty weights tried.
         noise_factor: multiplies the estimated noise variance (1 = as measured).
-        parameter_window: points averaged when measuring arc length for the
-            curve parameter (damps parameter jitter from noise).
+        parameter_window_mm: arc length over which points are averaged when
+            measuring the chord-length parameter (damps jitter from noise).
         reparameterise: passes that re-measure each point's parameter on the
             previous fit (0 = chord length only).
+        pilot_smoothing: the pilot fit that only supplies the parameter may
+            leave this many times the noise in its residual.
         knot_quantum: knot counts are rounded to a multiple of this.
         noise_tolerance_sd: the residual may exceed the noise estimate by this
             many standard deviations of a chi-square residual.
@@ -56,8 +58,9 @@ class FitParams:
     penalty_order: int = 4
     lambda_grid: tuple[float, float, int] = (-6.0, 8.0, 57)
     noise_factor: float = 1.0
-    parameter_window: int = 7
+    parameter_window_mm: float = 10.0
     reparameterise: int = 1
+    pilot_smoothing: float = 4.0
     knot_quantum: int = 8
     noise_tolerance_sd: float = 2.0
     noise_correlation: float = 3.0
@@ -122,11 +125,12 @@ def _leave_out_kernel(half: int, gap: int, degree: int) -> np.ndarray:
     return w
 
 
-def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0, gap: int = 2) -> float:
+def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0,
+                   correlation_mm: float = 4.0) -> float:
     """Robust standard deviation of the scatter of ordered points normal to the curve.
 
     Each point is predicted from its neighbours within ``scale_mm`` of arc
-    length by a local cubic, leaving out the ``gap`` nearest on each side
+    length by a local cubic, leaving out those within ``correlation_mm``
     (mesh sections share vertices between neighbours, so their scatter is
     correlated).  The normal component of the prediction error is noise: the
     cubic follows the outline's own shape, and the median absolute deviation
@@ -134,13 +138,14 @@ def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0, gap
     """
     p = np.asarray(points, dtype=float)[:, :2]
     n = len(p)
-    if n < 2 * gap + 8:
+    if n < 12:
         return 0.0
     seg = np.linalg.norm(np.diff(np.vstack([p, p[:1]]) if closed else p, axis=0), axis=1)
     step = float(np.median(seg[seg > 0])) if np.any(seg > 0) else 0.0
     if step <= 0:
         return 0.0
-    half = int(max(gap + 4, min(n // 4, round(0.5 * scale_mm / step))))
+    gap = int(np.clip(round(correlation_mm / step) - 1, 0, 3))
+    half = int(max(gap + 3, min(n // 4, round(0.5 * scale_mm / step))))
     w = _leave_out_kernel(half, gap, 3)
     if closed:
         ext = np.vstack([p[-half:], p, p[:half]])
@@ -259,7 +264,7 @@ def resample_closed(points: np.ndarray, m: int, seam: np.ndarray | None = None,
     return samples, frac, u_raw
 
 
-def _noise_rss(sigma: float, frac: np.ndarray, components: int) -> float:
+def _noise_rss(sigma: float, frac: np.ndarray, components: float) -> float:
     """Residual sum of squares that noise alone puts into the resampled points.
 
     Each sample interpolates two raw points a fraction ``frac`` apart, so it
@@ -272,7 +277,7 @@ def _noise_rss(sigma: float, frac: np.ndarray, components: int) -> float:
 
 
 def _solve_periodic(samp: np.ndarray, frac: np.ndarray, k: int, r: int, sigma: float,
-                    n_raw: int, params: FitParams, components: int) -> tuple[np.ndarray, float]:
+                    n_raw: int, params: FitParams, components: float) -> tuple[np.ndarray, float]:
     """Penalised fit of k*r uniform samples; returns (control points, lambda)."""
     idx, w, beta = _periodic_system(k, r)
     mean = samp.mean(axis=0)
@@ -288,19 +293,25 @@ def _solve_periodic(samp: np.ndarray, frac: np.ndarray, k: int, r: int, sigma: f
     return c, lam
 
 
-def _project_params(pts: np.ndarray, dense: np.ndarray, guess: np.ndarray, reach: int) -> np.ndarray:
-    """Index (fractional) of each point's foot on a densely sampled closed curve,
-    searched within ``reach`` samples of the guessed index."""
+def _project_params(pts: np.ndarray, spline: BSpline, dense: np.ndarray, guess: np.ndarray,
+                    reach: int) -> np.ndarray:
+    """Parameter of each point's foot on a closed spline: the nearest of the
+    ``dense`` samples within ``reach`` of the guessed sample index, then two
+    Newton steps on (C(u) - p) . C'(u) = 0."""
     nd = len(dense)
     off = np.arange(-reach, reach + 1)
     cand = (np.round(guess).astype(np.int64)[:, None] + off[None, :]) % nd
-    d2 = np.sum((dense[cand] - pts[:, None, :]) ** 2, axis=2)
-    j = cand[np.arange(len(pts)), np.argmin(d2, axis=1)]
-    # refine on the chord to each neighbour
-    a, b, c = dense[(j - 1) % nd], dense[j], dense[(j + 1) % nd]
-    t_next = np.clip(np.einsum("ij,ij->i", pts - b, c - b) / np.maximum(np.sum((c - b) ** 2, axis=1), 1e-30), 0, 1)
-    t_prev = np.clip(np.einsum("ij,ij->i", pts - b, a - b) / np.maximum(np.sum((a - b) ** 2, axis=1), 1e-30), 0, 1)
-    return j + t_next - t_prev
+    diff = dense[cand] - pts[:, None, :]
+    j = cand[np.arange(len(pts)), np.argmin(np.einsum("ijk,ijk->ij", diff, diff), axis=1)]
+    u = j / nd
+    d1s, d2s = spline.derivative(1), spline.derivative(2)
+    for _ in range(2):
+        c, d1, d2 = spline(u), d1s(u), d2s(u)
+        e = c - pts
+        g = np.einsum("ij,ij->i", e, d1)
+        h = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", e, d2)
+        u = u - np.where(h > 0, g / np.where(h > 0, h, 1.0), 0.0)
+    return np.mod(u, 1.0)
 
 
 def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> PeriodicFit:
@@ -322,7 +333,11 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
     n = len(pts)
     if n < 4:
         raise ParameterError("a closed curve needs at least 4 points")
-    sm = smooth_loop(pts, params.parameter_window)
+    seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
+    step = float(np.median(seg)) if np.median(seg) > 0 else float(seg.mean() + 1e-12)
+    window = int(max(1, round(params.parameter_window_mm / step)))
+    window += 1 - window % 2
+    sm = smooth_loop(pts, window)
     perim = float(np.linalg.norm(np.diff(np.vstack([sm, sm[:1]]), axis=0), axis=1).sum())
     q = params.knot_quantum
     k = int(np.clip(q * round(perim / params.knot_spacing_mm / q), params.min_knots, params.max_knots))
@@ -331,16 +346,17 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
     seam = np.asarray(params.seam_direction, dtype=float)
     seam = seam / np.linalg.norm(seam) if np.linalg.norm(seam) > 0 else None
     sigma = max(estimate_noise(pts, closed=True), params.min_noise_mm)
-    samp, frac, u_raw = resample_closed(pts, m, seam, params.parameter_window)
-    c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params, components=2)
+    samp, frac, u_raw = resample_closed(pts, m, seam, window)
+    c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params,
+                             components=2 * params.pilot_smoothing if params.reparameterise else 2)
     for _ in range(params.reparameterise):
         spline = BSpline(periodic_knots(k), periodic_coefficients(c), 3, extrapolate="periodic")
-        nd = 8 * m
+        nd = 2 * m
         dense = spline(np.arange(nd) / nd)
         seglen = np.linalg.norm(np.diff(np.vstack([dense, dense[:1]]), axis=0), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seglen)])
-        fi = _project_params(pts, dense, u_raw * nd, reach=max(8, nd // 32))
-        u_new = np.interp(np.mod(fi, nd), np.arange(nd + 1), cum) / cum[-1]
+        uf = _project_params(pts, spline, dense, u_raw * nd, reach=max(8, nd // 32))
+        u_new = np.interp(uf * nd, np.arange(nd + 1), cum) / cum[-1]
         order = np.argsort(u_new, kind="stable")
         us, ps = u_new[order], pts[order]
         u_ext = np.concatenate([us - 1.0, us, us + 1.0])

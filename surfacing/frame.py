@@ -77,13 +77,12 @@ class Frame:
 
     def to_canonical(self, points: np.ndarray) -> np.ndarray:
         """Map (N, 3) scan-frame points to canonical mm."""
-        r = np.asarray(self.rotation)
-        return self.scale * (np.asarray(points, dtype=float) @ r.T) + np.asarray(self.translation)
+        return self.scale * apply_linear(points, np.asarray(self.rotation)) + np.asarray(self.translation)
 
     def to_scan(self, points: np.ndarray) -> np.ndarray:
         """Map (N, 3) canonical points back to the scan's frame and units."""
-        r = np.asarray(self.rotation)
-        return ((np.asarray(points, dtype=float) - np.asarray(self.translation)) / self.scale) @ r
+        d = (np.asarray(points, dtype=float) - np.asarray(self.translation)) / self.scale
+        return apply_linear(d, np.asarray(self.rotation).T)
 
     def vector_to_scan(self, vectors: np.ndarray) -> np.ndarray:
         """Map canonical direction vectors to the scan frame (no translation)."""
@@ -99,6 +98,24 @@ class Frame:
             "scan_to_canonical": self.matrix.tolist(),
             "canonical_to_scan": np.linalg.inv(self.matrix).tolist(),
         }
+
+
+def apply_linear(points: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """``points @ m.T`` for (N, 3) points and a 3x3 matrix, via the transposed
+    product (BLAS is slow on tall, skinny matrices)."""
+    return (np.asarray(m, dtype=float) @ np.asarray(points, dtype=float).T).T
+
+
+def face_cross(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Unnormalised face normals (twice the area vector) of a triangle mesh."""
+    a = vertices[faces[:, 0]]
+    e1 = vertices[faces[:, 1]] - a
+    e2 = vertices[faces[:, 2]] - a
+    out = np.empty_like(e1)
+    out[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    out[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    out[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    return out
 
 
 def parse_axis(text: str) -> np.ndarray:
@@ -118,13 +135,16 @@ def _axis_name(v: np.ndarray) -> str:
     return ("+" if v[i] > 0 else "-") + "xyz"[i]
 
 
-def _weights(vertices: np.ndarray, faces: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+def _weights(vertices: np.ndarray, faces: np.ndarray | None,
+             cross: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Sample points and weights for area-weighted statistics."""
     if faces is None or len(faces) == 0:
         return vertices, np.ones(len(vertices))
-    tri = vertices[faces]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    return tri.mean(axis=1), area
+    if cross is None:
+        cross = face_cross(vertices, faces)
+    area = 0.5 * np.sqrt(np.einsum("ij,ij->i", cross, cross))
+    cen = (vertices[faces[:, 0]] + vertices[faces[:, 1]] + vertices[faces[:, 2]]) / 3.0
+    return cen, area
 
 
 def _rotation_to_z(up: np.ndarray) -> np.ndarray:
@@ -162,6 +182,7 @@ def detect_frame(
     up: str | None = None,
     facing: str | None = None,
     params: FrameParams = FrameParams(),
+    cross: np.ndarray | None = None,
 ) -> Frame:
     """Find units, up axis and facing direction of a scan of a standing person.
 
@@ -170,6 +191,7 @@ def detect_frame(
         faces: triangles, or None for a point cloud (then points weigh equally).
         units, up, facing: explicit overrides ("mm"/"cm"/"m"/"in"; "+z", "-y"...).
         params: detection thresholds.
+        cross: precomputed :func:`face_cross` of the mesh (optional).
 
     Returns:
         The frame; ``frame.to_canonical(vertices)`` gives the canonical body.
@@ -177,7 +199,7 @@ def detect_frame(
     Raises:
         ParameterError, NotAPersonError.
     """
-    pts, w = _weights(vertices, faces)
+    pts, w = _weights(vertices, faces, cross)
     if up is not None:
         up_v = parse_axis(up)
     else:
@@ -194,8 +216,8 @@ def detect_frame(
     u = resolve_units(extent, units, params)
     scale = UNIT_SCALE[u]
     r0 = _rotation_to_z(up_v)
-    p = scale * (pts @ r0.T)
-    v = scale * (vertices @ r0.T)
+    p = scale * apply_linear(pts, r0)
+    v = scale * apply_linear(vertices, r0)
     zmin = float(v[:, 2].min())
     stature = float(v[:, 2].max()) - zmin
     rel = (p[:, 2] - zmin) / stature

@@ -10,7 +10,7 @@ import numpy as np
 
 from .cleaning import CleaningParams, CleaningReport, compact, remove_floor, remove_invalid, remove_stray
 from .errors import EmptyScanError
-from .frame import Frame, FrameParams, check_person, detect_frame
+from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross
 from .loading import RawScan, load_scan
 
 
@@ -24,6 +24,8 @@ class ScanParams:
         crotch_band_mm: half-width of the strip about the mid-sagittal plane in
             which the crotch (lowest torso point between the legs) is sought.
         crotch_range: fractions of stature searched for the crotch.
+        crotch_normal_z: a crotch face's normal points down by at least this.
+        crotch_fallback: crotch height as a fraction of stature when none is found.
         check_person: reject geometry that is not a standing person.
     """
 
@@ -31,6 +33,8 @@ class ScanParams:
     frame: FrameParams = field(default_factory=FrameParams)
     crotch_band_mm: float = 15.0
     crotch_range: tuple[float, float] = (0.30, 0.62)
+    crotch_normal_z: float = 0.5
+    crotch_fallback: float = 0.47
     check_person: bool = True
 
 
@@ -44,6 +48,8 @@ class Scan:
         frame: the exact map between the scan's own frame and the canonical one.
         report: what cleaning removed.
         source: the file it was read from.
+        params: the parameters it was prepared with.
+        face_cross: unnormalised canonical face normals (twice the face areas).
     """
 
     vertices: np.ndarray
@@ -52,6 +58,7 @@ class Scan:
     report: CleaningReport
     source: str = ""
     params: ScanParams = field(default_factory=ScanParams, repr=False)
+    face_cross: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def is_point_cloud(self) -> bool:
@@ -65,14 +72,25 @@ class Scan:
 
     @cached_property
     def crotch_height(self) -> float:
-        """Height of the crotch: the lowest point near the mid-sagittal plane
-        between ``crotch_range`` of stature, mm."""
+        """Height of the crotch, mm: the lowest downward-facing surface near the
+        mid-sagittal plane within ``crotch_range`` of stature (thighs that touch
+        face sideways there, so they are not taken for the crotch).  Point
+        clouds, having no normals, use the lowest point."""
         v = self.vertices
         lo, hi = self.params.crotch_range
-        z = v[:, 2]
-        sel = (np.abs(v[:, 0]) < self.params.crotch_band_mm) & (z > lo * self.stature) & (z < hi * self.stature)
+        if self.faces is not None:
+            f = self.faces
+            c = (v[f[:, 0]] + v[f[:, 1]] + v[f[:, 2]]) / 3.0
+            nrm = face_cross(v, f) if self.face_cross is None else self.face_cross
+            down = nrm[:, 2] < -self.params.crotch_normal_z * np.linalg.norm(nrm, axis=1)
+        else:
+            c = v
+            down = np.ones(len(v), dtype=bool)
+        z = c[:, 2]
+        sel = (down & (np.abs(c[:, 0]) < self.params.crotch_band_mm)
+               & (z > lo * self.stature) & (z < hi * self.stature))
         if not sel.any():
-            return 0.47 * self.stature
+            return self.params.crotch_fallback * self.stature
         return float(z[sel].min())
 
 
@@ -99,35 +117,41 @@ def prepare_scan(
         ScanError subclasses for every user error.
     """
     raw = source if isinstance(source, RawScan) else load_scan(source)
-    v, f, n_bad, n_deg = remove_invalid(raw.vertices, raw.faces)
+    v, f, cross, n_bad, n_deg = remove_invalid(raw.vertices, raw.faces)
     if len(v) == 0:
         raise EmptyScanError(f"{raw.path or 'scan'}: no valid vertices")
-    v, f, n_comp, n_stray = remove_stray(v, f, params.cleaning)
+    v, f, cross, n_comp, n_stray = remove_stray(v, f, params.cleaning, cross)
     notes: list[str] = []
 
-    frame = detect_frame(v, f, units=units, up=up, facing=facing, params=params.frame)
-    canon = frame.to_canonical(v)
-    cv, cf, n_floor, floor_z = remove_floor(canon, f, params.cleaning)
+    def canonical(fr: Frame):
+        cc = None if cross is None else fr.scale**2 * apply_linear(cross, np.asarray(fr.rotation))
+        return fr.to_canonical(v), cc
+
+    frame = detect_frame(v, f, units=units, up=up, facing=facing, params=params.frame, cross=cross)
+    canon, ccross = canonical(frame)
+    n_floor, floor_z = remove_floor(canon, f, params.cleaning, ccross)[2:]
     if floor_z is None and up is None:
         # a platform pulls the area centroid down and can flip the up guess
-        flipped = canon * np.array([1.0, -1.0, -1.0])
-        _, _, n2, z2 = remove_floor(flipped, f, params.cleaning)
+        flip = np.array([1.0, -1.0, -1.0])
+        z2 = remove_floor(canon * flip, f, params.cleaning, None if ccross is None else ccross * flip)[3]
         if z2 is not None:
             up_flip = ("-" if frame.up[0] == "+" else "+") + frame.up[1]
-            frame = detect_frame(v, f, units=frame.units, up=up_flip, facing=facing, params=params.frame)
-            canon = frame.to_canonical(v)
-            cv, cf, n_floor, floor_z = remove_floor(canon, f, params.cleaning)
+            frame = detect_frame(v, f, units=frame.units, up=up_flip, facing=facing, params=params.frame,
+                                 cross=cross)
+            canon, ccross = canonical(frame)
+            n_floor, floor_z = remove_floor(canon, f, params.cleaning, ccross)[2:]
             notes.append("up axis taken from the platform side")
     if floor_z is not None:
         keep = canon[:, 2] > floor_z + params.cleaning.floor_tolerance_mm
         lowest_kept = float(canon[keep, 2].min())
-        v, f = compact(v, f, keep)
-        frame = detect_frame(v, f, units=frame.units, up=frame.up, facing=facing, params=params.frame)
+        v, f, cross = compact(v, f, keep, cross)
+        frame = detect_frame(v, f, units=frame.units, up=frame.up, facing=facing, params=params.frame,
+                             cross=cross)
         # The subject stands on the platform: its top plane becomes z = 0.
         t = frame.translation
         frame = replace(frame, translation=(t[0], t[1], t[2] + lowest_kept - floor_z))
         notes.append(f"platform removed ({n_floor} vertices)")
-    canon = frame.to_canonical(v)
+    canon, ccross = canonical(frame)
     if params.check_person:
         check_person(canon, params.frame)
     report = CleaningReport(
@@ -139,4 +163,5 @@ def prepare_scan(
         floor_height=floor_z,
         notes=tuple(notes),
     )
-    return Scan(vertices=canon, faces=f, frame=frame, report=report, source=raw.path, params=params)
+    return Scan(vertices=canon, faces=f, frame=frame, report=report, source=raw.path, params=params,
+                face_cross=ccross)
