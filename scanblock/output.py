@@ -21,6 +21,9 @@ def atomic_write(path: str | os.PathLike, write: Callable[[str], None]) -> None:
     os.close(fd)
     try:
         write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):
@@ -28,11 +31,14 @@ def atomic_write(path: str | os.PathLike, write: Callable[[str], None]) -> None:
         raise
 
 
-def write_json(path: str | os.PathLike, data) -> None:
-    """Write ``data`` as indented JSON, atomically."""
+def write_json(path: str | os.PathLike, data, indent: int | None = 1) -> None:
+    """Write ``data`` as JSON, atomically (``indent=None`` for compact files)."""
     def w(tmp: str) -> None:
         with open(tmp, "w", encoding="utf-8") as fh:
-            json.dump(data, fh, indent=1)
+            if indent is None:
+                json.dump(data, fh, separators=(",", ":"))
+            else:
+                json.dump(data, fh, indent=indent)
             fh.write("\n")
 
     atomic_write(path, w)

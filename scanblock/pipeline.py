@@ -28,13 +28,16 @@ class SectionsResult:
     def to_dict(self) -> dict:
         """JSON-ready result; every curve also in the scan's own frame and units."""
         fr = self.scan.frame
+        # 0.1 micrometre in either frame
+        dec_scan = int(np.clip(round(4 + np.log10(fr.scale)), 4, 12))
         out = []
         for c in self.curves:
             d = c.to_dict()
+            d.pop("control_points_2d")
             d["height_mm"] = float(c.plane.origin[2])
             ctrl = c.ctrl3d
-            d["control_points"] = ctrl.tolist()
-            d["control_points_scan"] = fr.to_scan(ctrl).tolist()
+            d["control_points"] = np.round(ctrl, 4).tolist()
+            d["control_points_scan"] = np.round(fr.to_scan(ctrl), dec_scan).tolist()
             out.append(d)
         return {
             "schema": f"scanblock.sections/{SCHEMA_VERSION}",
@@ -45,6 +48,9 @@ class SectionsResult:
             "stature_mm": self.scan.stature,
             "crotch_height_mm": self.scan.crotch_height,
             "cleaning": self.scan.report.to_dict(),
+            "sections_note": "periodic cubic B-splines on uniform knots 0..1: control_points "
+                             "(canonical mm) and control_points_scan (scan frame and units) "
+                             "are the K poles; repeat the first three to get the unclamped form",
             "sections": out,
         }
 
@@ -119,7 +125,7 @@ def write_sections(result: SectionsResult, out_dir: str | os.PathLike, picture: 
     data = result.to_dict()
     csv = sections_csv(result)
     files = [out / "sections.json", out / "sections.csv"]
-    write_json(files[0], data)
+    write_json(files[0], data, indent=None)
     write_text(files[1], csv)
     if picture:
         files.append(out / "sections.png")

@@ -1,0 +1,107 @@
+"""Every bad input gets its own error; the CLI says one line and exits 2."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import trimesh
+
+from surfacing import (
+    CorruptScanError,
+    EmptyScanError,
+    NotAPersonError,
+    ParameterError,
+    ScanNotFoundError,
+    UnknownFormatError,
+    prepare_scan,
+)
+
+
+def _write(path, data: bytes):
+    path.write_bytes(data)
+    return path
+
+
+def _bad_inputs(tmp_path, sample):
+    good = sample.read_bytes()
+    head_end = good.index(b"end_header\n") + len(b"end_header\n")
+    cube = trimesh.creation.box(extents=[1.7, 1.7, 1.7])
+    cube.export(tmp_path / "cube.stl")
+    sphere = trimesh.creation.icosphere(4, radius=850.0)
+    sphere.export(tmp_path / "sphere.ply")
+    head = trimesh.creation.icosphere(4, radius=0.11)
+    head.export(tmp_path / "head.obj")
+    pole = trimesh.creation.cylinder(radius=150, height=1650)
+    pole.export(tmp_path / "pole.off")
+    stl = (tmp_path / "cube.stl").read_bytes()
+    return [
+        (tmp_path / "missing.ply", ScanNotFoundError),
+        (_write(tmp_path / "empty.obj", b""), EmptyScanError),
+        (_write(tmp_path / "scan.fbx", b"Kaydara FBX Binary"), UnknownFormatError),
+        (_write(tmp_path / "truncated.ply", good[: head_end + 1000]), CorruptScanError),
+        (_write(tmp_path / "garbage.ply", np.random.default_rng(0).bytes(5000)), CorruptScanError),
+        (_write(tmp_path / "garbage.stl", np.random.default_rng(1).bytes(5000)), CorruptScanError),
+        (_write(tmp_path / "short.stl", stl[:300]), CorruptScanError),
+        (_write(tmp_path / "text.xyz", b"x y z\n1 2 3\nhello world\n"), CorruptScanError),
+        (_write(tmp_path / "header_only.csv", b"x,y,z\n"), EmptyScanError),
+        (tmp_path / "cube.stl", NotAPersonError),
+        (tmp_path / "sphere.ply", NotAPersonError),
+        (tmp_path / "head.obj", NotAPersonError),
+        (tmp_path / "pole.off", NotAPersonError),
+    ]
+
+
+def test_each_bad_input_has_its_error(tmp_path, average_path):
+    for path, err in _bad_inputs(tmp_path, average_path):
+        with pytest.raises(err):
+            prepare_scan(path)
+
+
+def test_impossible_parameters(average_path):
+    from surfacing import FitParams, SectionParams
+
+    with pytest.raises(ParameterError):
+        prepare_scan(average_path, units="furlong")
+    with pytest.raises(ParameterError):
+        prepare_scan(average_path, up="w")
+    with pytest.raises(ParameterError):
+        SectionParams(spacing_mm=0)
+    with pytest.raises(ParameterError):
+        FitParams(knot_spacing_mm=-1)
+
+
+def test_nan_vertices_are_cleaned_not_fatal(average_path, tmp_path):
+    m = trimesh.load(average_path, process=False)
+    v = m.vertices.copy()
+    v[5] = np.nan
+    path = tmp_path / "nan.ply"
+    trimesh.Trimesh(v, m.faces, process=False).export(path)
+    s = prepare_scan(path)
+    assert s.report.invalid_vertices == 1
+    assert np.isfinite(s.vertices).all()
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "scanblock", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+def test_cli_bad_inputs_exit_2_with_one_line(tmp_path, average_path):
+    cases = _bad_inputs(tmp_path, average_path)
+    for path, _ in cases[:5] + cases[9:11]:
+        out = tmp_path / f"out_{path.stem}"
+        r = _cli("sections", path, "--out", out)
+        assert r.returncode == 2, (path, r.stderr)
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("scanblock: error: "), r.stderr
+        assert "Traceback" not in r.stderr
+        assert not out.exists()  # nothing half-written
+
+
+def test_cli_bad_parameter_exit_2(tmp_path, average_path):
+    r = _cli("sections", average_path, "--out", tmp_path / "o", "--spacing", "-2")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+    r = _cli("sections", average_path, "--out", tmp_path / "o", "--up", "sideways")
+    assert r.returncode == 2 and "axis" in r.stderr
