@@ -39,6 +39,8 @@ class FitParams:
             measuring the chord-length parameter (damps jitter from noise).
         reparameterise: passes that re-measure each point's parameter on the
             previous fit (0 = chord length only).
+        reparameterise_above_mm: only data noisier than this gets the smoothed
+            chord length and the second pass (clean chord lengths do not drift).
         pilot_smoothing: the pilot fit that only supplies the parameter may
             leave this many times the noise in its residual.
         knot_quantum: knot counts are rounded to a multiple of this.
@@ -61,10 +63,11 @@ class FitParams:
     parameter_window_mm: float = 10.0
     reparameterise: int = 1
     pilot_smoothing: float = 4.0
+    reparameterise_above_mm: float = 0.2
     knot_quantum: int = 8
     noise_tolerance_sd: float = 2.0
     noise_correlation: float = 3.0
-    min_noise_mm: float = 0.02
+    min_noise_mm: float = 0.005
     seam_direction: tuple[float, float] = (0.0, 1.0)
 
     def __post_init__(self) -> None:
@@ -90,6 +93,11 @@ def _cardinal_weights(r: int) -> np.ndarray:
     x = np.arange(4 * r) / r
     t = np.arange(5, dtype=float)
     return BSpline.basis_element(t, extrapolate=False)(x)
+
+
+@lru_cache(maxsize=64)
+def _leave_out_kernel_cached(half: int, gap: int, degree: int) -> np.ndarray:
+    return _leave_out_kernel(half, gap, degree)
 
 
 @lru_cache(maxsize=64)
@@ -146,7 +154,7 @@ def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0,
         return 0.0
     gap = int(np.clip(round(correlation_mm / step) - 1, 0, 3))
     half = int(max(gap + 3, min(n // 4, round(0.5 * scale_mm / step))))
-    w = _leave_out_kernel(half, gap, 3)
+    w = _leave_out_kernel_cached(half, gap, 3)
     if closed:
         ext = np.vstack([p[-half:], p, p[:half]])
         core = p
@@ -335,7 +343,9 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
         raise ParameterError("a closed curve needs at least 4 points")
     seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
     step = float(np.median(seg)) if np.median(seg) > 0 else float(seg.mean() + 1e-12)
-    window = int(max(1, round(params.parameter_window_mm / step)))
+    sigma = max(estimate_noise(pts, closed=True), params.min_noise_mm)
+    noisy = sigma > params.reparameterise_above_mm
+    window = int(max(1, round(params.parameter_window_mm / step))) if noisy else 1
     window += 1 - window % 2
     sm = smooth_loop(pts, window)
     perim = float(np.linalg.norm(np.diff(np.vstack([sm, sm[:1]]), axis=0), axis=1).sum())
@@ -345,11 +355,11 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
     m = k * r
     seam = np.asarray(params.seam_direction, dtype=float)
     seam = seam / np.linalg.norm(seam) if np.linalg.norm(seam) > 0 else None
-    sigma = max(estimate_noise(pts, closed=True), params.min_noise_mm)
     samp, frac, u_raw = resample_closed(pts, m, seam, window)
+    passes = params.reparameterise if noisy else 0
     c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params,
-                             components=2 * params.pilot_smoothing if params.reparameterise else 2)
-    for _ in range(params.reparameterise):
+                             components=2 * params.pilot_smoothing if passes else 2)
+    for _ in range(passes):
         spline = BSpline(periodic_knots(k), periodic_coefficients(c), 3, extrapolate="periodic")
         nd = 2 * m
         dense = spline(np.arange(nd) / nd)

@@ -63,7 +63,13 @@ class Plane:
     @property
     def ydir(self) -> np.ndarray:
         """Second in-plane axis: normal x xdir."""
-        return np.cross(self.normal, self.xdir)
+        n, x = self.normal, self.xdir
+        return np.array([n[1] * x[2] - n[2] * x[1], n[2] * x[0] - n[0] * x[2], n[0] * x[1] - n[1] * x[0]])
+
+    @property
+    def is_horizontal(self) -> bool:
+        """True for z = const planes whose local axes are world x and y."""
+        return self.normal == (0.0, 0.0, 1.0) and self.xdir == (1.0, 0.0, 0.0)
 
     @property
     def offset(self) -> float:
@@ -72,7 +78,10 @@ class Plane:
 
     def to_local(self, points: np.ndarray) -> np.ndarray:
         """Project (N, 3) world points to (N, 2) plane coordinates."""
-        d = np.asarray(points, dtype=float) - np.asarray(self.origin)
+        p = np.asarray(points, dtype=float)
+        if self.is_horizontal:
+            return p[:, :2] - np.asarray(self.origin[:2])
+        d = p - np.asarray(self.origin)
         return np.column_stack([d @ np.asarray(self.xdir), d @ self.ydir])
 
     def to_world(self, uv: np.ndarray) -> np.ndarray:

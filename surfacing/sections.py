@@ -44,6 +44,12 @@ class SectionParams:
             raise ParameterError("slab and cluster sizes must be positive")
 
 
+def _signed_area(p: np.ndarray) -> float:
+    """Shoelace area of a closed polygon (positive counter-clockwise)."""
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(x[:-1] @ y[1:] - x[1:] @ y[:-1] + x[-1] * y[0] - x[0] * y[-1])
+
+
 @dataclass(frozen=True, eq=False)
 class Loop:
     """One closed loop of a section, in the plane's 2D coordinates.
@@ -63,8 +69,7 @@ class Loop:
     @cached_property
     def area(self) -> float:
         """Enclosed area (mm^2)."""
-        x, y = self.points[:, 0], self.points[:, 1]
-        return float(0.5 * abs(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)))
+        return abs(_signed_area(self.points))
 
     @cached_property
     def centroid(self) -> np.ndarray:
@@ -80,7 +85,7 @@ class Loop:
         """True if the 2D point lies inside the loop (even-odd rule)."""
         x, y = float(xy[0]), float(xy[1])
         p = self.points
-        q = np.roll(p, -1, axis=0)
+        q = np.concatenate([p[1:], p[:1]])
         cond = (p[:, 1] > y) != (q[:, 1] > y)
         xi = p[:, 0] + (y - p[:, 1]) * (q[:, 0] - p[:, 0]) / np.where(q[:, 1] != p[:, 1], q[:, 1] - p[:, 1], 1.0)
         return bool(np.count_nonzero(cond & (x < xi)) % 2)
@@ -194,8 +199,7 @@ def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -
         p = lp.points
         if len(p) < params.min_loop_points or lp.length < params.min_loop_length_mm:
             continue
-        x, y = p[:, 0], p[:, 1]
-        if np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) < 0:
+        if _signed_area(p) < 0:
             p = p[::-1].copy()
         out.append(Loop(p, lp.bridged, lp.gap_mm, lp.label))
     return out

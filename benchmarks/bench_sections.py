@@ -1,0 +1,73 @@
+"""Speed of the section stage: load + canonical frame + 2 mm horizontal sections
+from crotch to head top + B-spline fits of every torso loop, on one core.
+
+The bundled average sample is subdivided (Loop subdivision) to about 50k, 200k and
+1M vertices and written as binary PLY; each size runs ``--repeat`` times and the
+median is reported per stage.  Target (issue #2): under 1 s at 200k vertices.
+
+    python benchmarks/bench_sections.py [--sizes 50k,200k,1M] [--repeat 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from threadpoolctl import threadpool_limits
+
+from surfacing import body_sections, load_scan, prepare_scan
+
+SAMPLE = Path(__file__).resolve().parent.parent / "examples" / "data" / "female_average.ply"
+
+
+def make_mesh(target: int, folder: Path) -> Path:
+    """The sample subdivided until it has at least ``target`` vertices (or decimated)."""
+    m = trimesh.load(SAMPLE, process=False)
+    v, f = m.vertices, m.faces
+    while len(v) < 0.7 * target:
+        v, f = trimesh.remesh.subdivide_loop(v, f, iterations=1)
+    path = folder / f"body_{len(v)}.ply"
+    trimesh.Trimesh(v, f, process=False).export(path)
+    return path
+
+
+def run_once(path: Path) -> dict[str, float]:
+    t0 = time.perf_counter()
+    raw = load_scan(path)
+    t1 = time.perf_counter()
+    scan = prepare_scan(raw)
+    t2 = time.perf_counter()
+    _, curves = body_sections(scan, fit=None)
+    t3 = time.perf_counter()
+    _, curves = body_sections(scan)
+    t4 = time.perf_counter()
+    fit_only = (t4 - t3) - (t3 - t2)
+    return {"load": t1 - t0, "frame+clean": t2 - t1, "sections": t3 - t2, "fits": fit_only,
+            "total": (t1 - t0) + (t2 - t1) + (t4 - t3), "n_curves": float(len(curves))}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", default="50k,200k,1M")
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    sizes = [int(float(s.lower().replace("k", "e3").replace("m", "e6"))) for s in args.sizes.split(",")]
+    with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
+        print(f"{'vertices':>9} {'load':>7} {'frame':>7} {'sections':>9} {'fits':>7} {'total':>7}  curves  (median s of {args.repeat})")
+        for n in sizes:
+            path = make_mesh(n, Path(tmp))
+            nv = len(load_scan(path).vertices)
+            run_once(path)  # warm caches and imports
+            runs = [run_once(path) for _ in range(args.repeat)]
+            med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
+            print(f"{nv:>9} {med['load']:7.3f} {med['frame+clean']:7.3f} {med['sections']:9.3f} "
+                  f"{med['fits']:7.3f} {med['total']:7.3f}  {int(med['n_curves'])}")
+
+
+if __name__ == "__main__":
+    main()
