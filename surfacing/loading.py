@@ -16,6 +16,8 @@ from .errors import CorruptScanError, EmptyScanError, ScanNotFoundError, Unknown
 
 #: File extensions read as triangle meshes (or, for PLY, point clouds).
 MESH_FORMATS = ("obj", "ply", "stl", "off", "glb", "gltf")
+#: Mesh formats whose coincident vertices are welded on loading.
+MERGE_FORMATS = ("stl", "obj", "glb", "gltf")
 #: File extensions read as whitespace- or comma-separated point clouds.
 POINT_FORMATS = ("xyz", "csv", "txt", "pts")
 
@@ -146,6 +148,13 @@ def load_scan(path: str | os.PathLike) -> RawScan:
         try:
             obj = trimesh.load(str(p), file_type=ext, process=False, force=None)
             verts, faces = _from_trimesh(obj)
+            if faces is not None and ext in MERGE_FORMATS:
+                # STL stores every triangle with its own corners, glTF and OBJ split
+                # vertices at texture seams: weld coincident vertices so that
+                # neighbouring faces share edges (sections chain through them).
+                m = trimesh.Trimesh(verts, faces, process=False)
+                m.merge_vertices(merge_tex=True, merge_norm=True)
+                verts, faces = np.asarray(m.vertices, dtype=np.float64), np.asarray(m.faces, dtype=np.int64)
         except (CorruptScanError, EmptyScanError):
             raise
         except Exception as exc:  # trimesh raises many types on bad bytes

@@ -71,6 +71,15 @@ class Scan:
         return float(self.vertices[:, 2].max())
 
     @cached_property
+    def point_spacing(self) -> float:
+        """Median distance between neighbouring points (mm): the scan's resolution."""
+        from scipy.spatial import cKDTree
+
+        sample = self.vertices[:: max(1, len(self.vertices) // 5000)]
+        dist, _ = cKDTree(self.vertices).query(sample, k=2)
+        return float(np.median(dist[:, 1]))
+
+    @cached_property
     def crotch_height(self) -> float:
         """Height of the crotch, mm: the lowest downward-facing surface near the
         mid-sagittal plane within ``crotch_range`` of stature (thighs that touch
@@ -78,20 +87,44 @@ class Scan:
         clouds, having no normals, use the lowest point."""
         v = self.vertices
         lo, hi = self.params.crotch_range
+        band = self.params.crotch_band_mm
         if self.faces is not None:
             f = self.faces
             c = (v[f[:, 0]] + v[f[:, 1]] + v[f[:, 2]]) / 3.0
             nrm = face_cross(v, f) if self.face_cross is None else self.face_cross
-            down = nrm[:, 2] < -self.params.crotch_normal_z * np.linalg.norm(nrm, axis=1)
+            flat = nrm[:, 2] < -self.params.crotch_normal_z * np.linalg.norm(nrm, axis=1)
         else:
             c = v
-            down = np.ones(len(v), dtype=bool)
+            flat = np.ones(len(v), dtype=bool)
         z = c[:, 2]
-        sel = (down & (np.abs(c[:, 0]) < self.params.crotch_band_mm)
-               & (z > lo * self.stature) & (z < hi * self.stature))
+        sel = (np.abs(c[:, 0]) < band) & (z > lo * self.stature) & (z < hi * self.stature)
+        if self.faces is None and sel.any():
+            flat = np.zeros(len(v), dtype=bool)
+            flat[np.flatnonzero(sel)] = _horizontal_points(v, np.flatnonzero(sel),
+                                                           self.params.crotch_normal_z)
+        sel &= flat
         if not sel.any():
             return self.params.crotch_fallback * self.stature
         return float(z[sel].min())
+
+
+def _horizontal_points(points: np.ndarray, idx: np.ndarray, normal_z: float,
+                       radius: float = 12.0) -> np.ndarray:
+    """For the points ``idx`` of a cloud: is the surface there horizontal?  The
+    normal is the least-spread direction of the neighbours within ``radius``."""
+    from scipy.spatial import cKDTree
+
+    zs = points[idx, 2]
+    near = points[(points[:, 2] > zs.min() - radius) & (points[:, 2] < zs.max() + radius)]
+    tree = cKDTree(near)
+    out = np.zeros(len(idx), dtype=bool)
+    for i, nb in enumerate(tree.query_ball_point(points[idx], radius)):
+        if len(nb) < 5:
+            continue
+        q = near[nb] - near[nb].mean(axis=0)
+        w, vec = np.linalg.eigh(q.T @ q)
+        out[i] = abs(vec[2, 0]) > normal_z
+    return out
 
 
 def prepare_scan(

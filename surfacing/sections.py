@@ -25,6 +25,11 @@ class SectionParams:
         min_loop_points: loops with fewer points are dropped as noise.
         min_loop_length_mm: loops shorter than this are dropped as noise.
         slab_mm: thickness of the slab of a point cloud taken as one section.
+        cloud_contour_spacing_mm: a sparse cloud's slab is thickened until it
+            holds about one point per this much contour length...
+        max_slab_mm: ...but never beyond this thickness.
+        cluster_spacings: the clustering radius is at least this many expected
+            point spacings along the contour (random gaps must not split a loop).
         cluster_mm: points of a point-cloud slab closer than this belong to one loop.
         torso_reference: fraction of stature where the torso loop is first
             identified (the loop around the body axis), then tracked.
@@ -34,6 +39,9 @@ class SectionParams:
     min_loop_points: int = 8
     min_loop_length_mm: float = 30.0
     slab_mm: float = 2.0
+    cloud_contour_spacing_mm: float = 3.0
+    max_slab_mm: float = 12.0
+    cluster_spacings: float = 6.0
     cluster_mm: float = 15.0
     torso_reference: float = 0.65
 
@@ -205,11 +213,12 @@ def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -
     return out
 
 
-def _order_cloud_loops(pts2: np.ndarray, params: SectionParams) -> list[Loop]:
+def _order_cloud_loops(pts2: np.ndarray, params: SectionParams, radius: float | None = None) -> list[Loop]:
     """Split the 2D points of a point-cloud slab into loops and order each.
 
-    Clusters are connected components of the neighbourhood graph with radius
-    ``cluster_mm`` (or four median point spacings, if larger); each cluster is ordered by angle about its centroid (valid for the
+    Clusters are connected components of the neighbourhood graph with the
+    given radius (default ``cluster_mm`` or ``cluster_spacings`` median point
+    spacings, whichever is larger); each cluster is ordered by angle about its centroid (valid for the
     star-shaped outlines of torso, arm and neck sections).
     """
     from scipy.sparse import coo_matrix
@@ -219,8 +228,9 @@ def _order_cloud_loops(pts2: np.ndarray, params: SectionParams) -> list[Loop]:
     if len(pts2) < params.min_loop_points:
         return []
     tree = cKDTree(pts2)
-    nn = tree.query(pts2, k=2)[0][:, 1]
-    radius = max(params.cluster_mm, 4.0 * float(np.median(nn)))
+    if radius is None:
+        nn = tree.query(pts2, k=2)[0][:, 1]
+        radius = max(params.cluster_mm, params.cluster_spacings * float(np.median(nn)))
     pairs = tree.query_pairs(radius, output_type="ndarray")
     n = len(pts2)
     g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
@@ -247,9 +257,14 @@ def _plane_family_loops(scan: Scan, normal: np.ndarray, offsets: np.ndarray, xdi
     planes = [Plane.make(normal * off, normal, xdir) for off in offsets]
     out = []
     if scan.is_point_cloud:
-        slabs = slab_points(scan.vertices, normal, offsets, params.slab_mm)
+        # surface area per point a ~ (2 * nn)^2; a slab of thickness t holds a
+        # point per a / t mm of contour
+        area = (2.0 * scan.point_spacing) ** 2
+        thick = float(np.clip(area / params.cloud_contour_spacing_mm, params.slab_mm, params.max_slab_mm))
+        gap = max(params.cluster_mm, params.cluster_spacings * area / thick)
+        slabs = slab_points(scan.vertices, normal, offsets, thick)
         for pl, pts in zip(planes, slabs):
-            out.append((pl, _order_cloud_loops(pl.to_local(pts), params)))
+            out.append((pl, _order_cloud_loops(pl.to_local(pts), params, gap)))
         return out
     chains = slice_mesh(scan.vertices, scan.faces, normal, offsets)
     for pl, ch in zip(planes, chains.by_plane(len(offsets))):
