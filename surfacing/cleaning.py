@@ -25,6 +25,9 @@ class CleaningParams:
         floor_min_area_mm2: a flat horizontal region larger than this at the
             bottom is a platform (two soles are about 0.05 m^2).
         floor_normal_z: faces whose unit normal has |z| above this are flat.
+        floor_bin_mm: height bins in which flat area is summed.
+        unit_guess_range_mm: before the units are known, a cloud's largest
+            extent in this range (mm, cm or m) sets the voxel size's units.
     """
 
     stray_area_fraction: float = 0.005
@@ -34,6 +37,8 @@ class CleaningParams:
     floor_tolerance_mm: float = 4.0
     floor_min_area_mm2: float = 1.5e5
     floor_normal_z: float = 0.95
+    floor_bin_mm: float = 2.0
+    unit_guess_range_mm: tuple[float, float] = (1200.0, 2600.0)
 
 
 @dataclass(frozen=True)
@@ -145,7 +150,7 @@ def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
         size = np.bincount(label[faces[:, 0]], weights=area, minlength=label.max() + 1)
         keep_comp = size >= params.stray_area_fraction * size.max()
     else:
-        label = point_clusters(vertices, _voxel_in_units(vertices, params.cluster_voxel_mm))
+        label = point_clusters(vertices, _voxel_in_units(vertices, params))
         size = np.bincount(label).astype(float)
         keep_comp = size >= params.stray_point_fraction * size.max()
     keep_v = keep_comp[label]
@@ -153,12 +158,13 @@ def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     return v, f, cr, int((~keep_comp).sum()), int((~keep_v).sum())
 
 
-def _voxel_in_units(points: np.ndarray, voxel_mm: float) -> float:
+def _voxel_in_units(points: np.ndarray, params: CleaningParams) -> float:
     """Voxel edge in the cloud's own units, guessing the units from its extent."""
     extent = float(np.ptp(points, axis=0).max())
+    lo, hi = params.unit_guess_range_mm
     for scale in (1.0, 10.0, 1000.0):
-        if 1200.0 <= extent * scale <= 2600.0:
-            return voxel_mm / scale
+        if lo <= extent * scale <= hi:
+            return params.cluster_voxel_mm / scale
     return extent / 150.0
 
 
@@ -189,10 +195,8 @@ def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     else:
         zc = z[low]
         # a point's share of a flat region: the cloud's mean area per point
-        xy = vertices[low][:, :2]
         area = np.full(len(zc), _area_per_point(vertices))
-        del xy
-    bins = np.arange(zmin, zmin + params.floor_search_mm + 2.0, 2.0)
+    bins = np.arange(zmin, zmin + params.floor_search_mm + params.floor_bin_mm, params.floor_bin_mm)
     hist, edges = np.histogram(zc, bins=bins, weights=area)
     k = int(np.argmax(hist))
     if hist[k] < params.floor_min_area_mm2:

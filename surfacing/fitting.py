@@ -20,6 +20,7 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import ParameterError
+from .noise import estimate_noise
 
 
 @dataclass(frozen=True)
@@ -32,7 +33,7 @@ class FitParams:
         min_knots, max_knots: bounds on the number of knot spans.
         samples_per_span: resampled points per knot span.
         penalty_order: order of the difference penalty on control points
-            (3 leaves circles and all low harmonics almost unbiased).
+            (4: circles and the low harmonics of an outline are barely penalised).
         lambda_grid: log10 range and count of the penalty weights tried.
         noise_factor: multiplies the estimated noise variance (1 = as measured).
         parameter_window_mm: arc length over which points are averaged when
@@ -49,6 +50,10 @@ class FitParams:
         noise_correlation: raw points per independent noise value (neighbouring
             mesh-section points share vertices, so their scatter is correlated).
         min_noise_mm: floor of the noise estimate (mesh faceting, rounding).
+        noise_scale_mm: arc length of the neighbourhood that predicts each
+            point when the noise is measured.
+        noise_correlation_mm: neighbours closer than this are left out of that
+            prediction (their scatter is correlated with the point's).
         seam_direction: the closed curve's parameter 0 is where the ray from
             the loop centroid along this in-plane direction meets the loop.
     """
@@ -68,6 +73,8 @@ class FitParams:
     noise_tolerance_sd: float = 2.0
     noise_correlation: float = 3.0
     min_noise_mm: float = 0.005
+    noise_scale_mm: float = 15.0
+    noise_correlation_mm: float = 4.0
     seam_direction: tuple[float, float] = (0.0, 1.0)
 
     def __post_init__(self) -> None:
@@ -96,11 +103,6 @@ def _cardinal_weights(r: int) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
-def _leave_out_kernel_cached(half: int, gap: int, degree: int) -> np.ndarray:
-    return _leave_out_kernel(half, gap, degree)
-
-
-@lru_cache(maxsize=64)
 def _periodic_system(k: int, r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sample indices and weights of B^T and the eigenvalues of B^T B.
 
@@ -120,59 +122,6 @@ def _periodic_system(k: int, r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
                 col[(-shift) % k] += ov
     beta = np.real(np.fft.fft(col))
     return idx, w, beta
-
-
-def _leave_out_kernel(half: int, gap: int, degree: int) -> np.ndarray:
-    """Weights predicting a point from neighbours at offsets gap < |s| <= half by a
-    local least-squares polynomial of the given degree (centre weight 0)."""
-    s = np.arange(-half, half + 1)
-    use = np.abs(s) > gap
-    vander = np.vander(s[use].astype(float), degree + 1, increasing=True)
-    w = np.zeros(len(s))
-    w[use] = np.linalg.pinv(vander)[0]
-    return w
-
-
-def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0,
-                   correlation_mm: float = 4.0) -> float:
-    """Robust standard deviation of the scatter of ordered points normal to the curve.
-
-    Each point is predicted from its neighbours within ``scale_mm`` of arc
-    length by a local cubic, leaving out those within ``correlation_mm``
-    (mesh sections share vertices between neighbours, so their scatter is
-    correlated).  The normal component of the prediction error is noise: the
-    cubic follows the outline's own shape, and the median absolute deviation
-    ignores the rare sharp feature.
-    """
-    p = np.asarray(points, dtype=float)[:, :2]
-    n = len(p)
-    if n < 12:
-        return 0.0
-    seg = np.linalg.norm(np.diff(np.vstack([p, p[:1]]) if closed else p, axis=0), axis=1)
-    step = float(np.median(seg[seg > 0])) if np.any(seg > 0) else 0.0
-    if step <= 0:
-        return 0.0
-    gap = int(np.clip(round(correlation_mm / step) - 1, 0, 3))
-    half = int(max(gap + 3, min(n // 4, round(0.5 * scale_mm / step))))
-    w = _leave_out_kernel_cached(half, gap, 3)
-    if closed:
-        ext = np.vstack([p[-half:], p, p[:half]])
-        core = p
-    else:
-        if n < 2 * half + 3:
-            return 0.0
-        ext = p
-        core = p[half: n - half]
-    pred = np.column_stack([np.convolve(ext[:, j], w[::-1], mode="valid") for j in range(2)])
-    tan = np.gradient(pred, axis=0)
-    d = core - pred
-    ln = np.linalg.norm(tan, axis=1)
-    ok = ln > 0
-    e = (tan[ok, 0] * d[ok, 1] - tan[ok, 1] * d[ok, 0]) / ln[ok]
-    if e.size < 3:
-        return 0.0
-    mad = np.median(np.abs(e - np.median(e)))
-    return float(1.4826 * mad / np.sqrt(1.0 + float(np.sum(w**2))))
 
 
 def _choose_lambda(ghat2: np.ndarray, beta: np.ndarray, delta: np.ndarray, sq_norm: float,
@@ -343,7 +292,8 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
         raise ParameterError("a closed curve needs at least 4 points")
     seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
     step = float(np.median(seg)) if np.median(seg) > 0 else float(seg.mean() + 1e-12)
-    sigma = max(estimate_noise(pts, closed=True), params.min_noise_mm)
+    sigma = max(estimate_noise(pts, True, params.noise_scale_mm, params.noise_correlation_mm),
+                params.min_noise_mm)
     noisy = sigma > params.reparameterise_above_mm
     window = int(max(1, round(params.parameter_window_mm / step))) if noisy else 1
     window += 1 - window % 2
@@ -425,7 +375,8 @@ def fit_open(points: np.ndarray, params: FitParams = FitParams()) -> tuple[np.nd
     mean = samp.mean(axis=0)
     g = b.T @ (samp - mean)
     ghat = evecs.T @ (li @ g)
-    sigma = max(estimate_noise(pts[:, :2] if pts.shape[1] >= 2 else pts, closed=False), params.min_noise_mm)
+    sigma = max(estimate_noise(pts[:, :2], False, params.noise_scale_mm, params.noise_correlation_mm),
+                params.min_noise_mm)
     sq_norm = float(np.sum((samp - mean) ** 2))
     tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 / len(pts))
     target = params.noise_factor * tol * sigma**2 * m * (2.0 / 3.0) * 2.0

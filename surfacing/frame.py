@@ -35,6 +35,9 @@ class FrameParams:
             person is taller than wide.
         leg_bands: fractions of stature where two separate legs are looked for.
         leg_gap_mm: width of the empty strip between the legs that proves two legs.
+        leg_slab: half-thickness of the slab searched, as a fraction of stature.
+        leg_centre: the strip must lie within this fraction of the body width
+            of the mid-sagittal plane.
     """
 
     stature_range_mm: tuple[float, float] = (1200.0, 2200.0)
@@ -45,6 +48,8 @@ class FrameParams:
     min_aspect: float = 1.5
     leg_bands: tuple[float, ...] = (0.12, 0.2, 0.28)
     leg_gap_mm: float = 6.0
+    leg_slab: float = 0.02
+    leg_centre: float = 0.15
 
 
 @dataclass(frozen=True)
@@ -286,12 +291,12 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
         )
     for f in params.leg_bands:
         zc = z.min() + f * stature
-        sl = vertices[np.abs(z - zc) < 0.02 * stature]
+        sl = vertices[np.abs(z - zc) < params.leg_slab * stature]
         if len(sl) < 10:
             continue
         x = np.sort(sl[:, 0])
         gaps = np.diff(x)
-        centre = np.abs(0.5 * (x[1:] + x[:-1])) < 0.15 * width
+        centre = np.abs(0.5 * (x[1:] + x[:-1])) < params.leg_centre * width
         if np.any(gaps[centre] > params.leg_gap_mm):
             return
     raise NotAPersonError("not a standing person: no two separate legs found")
