@@ -1,7 +1,28 @@
-"""landmarks: the study's 15 upper-body landmarks, body-shape groups and
-measurements, found on the B-spline section curves of :mod:`surfacing`.
+"""landmarks: the study's 15 upper-body landmarks, body-shape factors and groups,
+and group corrections, found on the B-spline section curves of :mod:`surfacing`.
 
-This stage is not built yet (see the project's issues); it exposes no API.
+Each landmark is a small function beside the study's definition it implements
+(:mod:`.neck`, :mod:`.armscye`, :mod:`.waist`, :mod:`.bust`, :mod:`.back`);
+every number of the method is a field of :class:`LandmarkParams`.
 """
 
-__all__: list[str] = []
+from .body import Body
+from .corrections import Profile, builtin_profiles, load_profile
+from .params import (
+    ArmscyeParams,
+    BustParams,
+    LandmarkParams,
+    NeckParams,
+    ShapeParams,
+    WaistParams,
+    parse_assignments,
+)
+from .pipeline import LandmarkResult, find_landmarks
+from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
+
+__all__ = [
+    "ArmscyeParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
+    "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
+    "ShapeParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
+    "parse_assignments",
+]

@@ -36,6 +36,18 @@ def _parser() -> argparse.ArgumentParser:
                        help="arc length between B-spline knots in mm (default %(default)s)")
         p.add_argument("--no-picture", action="store_true", help="skip sections.png")
 
+    p = sub.add_parser("landmarks", help="the 15 upper-body landmarks, shape groups and corrections",
+                       description="Find the study's 15 upper-body landmarks (left and right) on a scan.")
+    _add_scan_options(p)
+    p.add_argument("--json", help="write the landmark JSON here (default: print it)")
+    p.add_argument("--csv", help="write one CSV row per landmark here")
+    p.add_argument("--config", help="TOML file overriding method parameters ([neck] tilt_max_deg = 25 ...)")
+    p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
+                   help="override one method parameter, e.g. --set bust.contour_angle_deg=30")
+    p.add_argument("--profile", default="none",
+                   help="group corrections: none, study, or a TOML profile file (default %(default)s)")
+    p.add_argument("--weight", type=float, help="body weight in kg for the BMI (default: from scan volume)")
+
     p = sub.add_parser("info", help="units, frame and cleaning report of a scan")
     _add_scan_options(p)
     return ap
@@ -53,6 +65,29 @@ def _cmd_sections(args) -> int:
           f"{len(res.curves)} torso sections ({sum(c.bridged for c in res.curves)} bridged)")
     for f in files:
         print(f"wrote {f}")
+    return 0
+
+
+def _cmd_landmarks(args) -> int:
+    import json
+
+    from .pipeline import run_landmarks
+    from .output import write_json, write_text
+
+    res = run_landmarks(args.scan, units=args.units, up=args.up, facing=args.facing, config=args.config,
+                        overrides=args.set, profile=args.profile, weight_kg=args.weight)
+    data = res.to_dict()
+    csv = res.to_csv()
+    if args.json:
+        write_json(args.json, data)
+    if args.csv:
+        write_text(args.csv, csv)
+    if not args.json and not args.csv:
+        print(json.dumps(data, indent=1))
+    else:
+        n = sum(l.found for l in res.landmarks.values())
+        print(f"{res.scan.source}: {n} of {len(res.landmarks)} landmarks found; groups "
+              + ", ".join(f"{k}={v}" for k, v in res.factors.groups.items()))
     return 0
 
 
@@ -79,6 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command in ("run", "sections"):
             return _cmd_sections(args)
+        if args.command == "landmarks":
+            return _cmd_landmarks(args)
         return _cmd_info(args)
     except ScanError as exc:
         msg = " ".join(str(exc).split())

@@ -71,6 +71,27 @@ def run_sections(path: str | os.PathLike, units: str | None = None, up: str | No
     return SectionsResult(scan, curves, {"load_frame_s": t1 - t0, "sections_fit_s": t2 - t1})
 
 
+def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | None = None,
+                  facing: str | None = None, config: str | None = None, overrides: list[str] = (),
+                  profile: str = "none", weight_kg: float | None = None):
+    """Load a scan and find its landmarks (:func:`landmarks.find_landmarks`).
+
+    Raises:
+        surfacing.ScanError subclasses on user errors (bad parameters included).
+    """
+    from landmarks import LandmarkParams, find_landmarks, load_profile, parse_assignments
+    from surfacing import ParameterError
+
+    params = LandmarkParams.from_toml(config) if config else LandmarkParams()
+    if overrides:
+        params = params.with_overrides(parse_assignments(list(overrides)))
+    prof = load_profile(profile)
+    if weight_kg is not None and not 20.0 <= weight_kg <= 300.0:
+        raise ParameterError(f"weight must be between 20 and 300 kg, got {weight_kg}")
+    scan = prepare_scan(path, units=units, up=up, facing=facing)
+    return find_landmarks(scan, params, prof, weight_kg)
+
+
 def sections_csv(result: SectionsResult) -> str:
     """One row per torso section: height, girth, tape girth, bridged flag."""
     rows = ["height_mm,girth_mm,tape_girth_mm,bridged,noise_mm"]

@@ -1,0 +1,154 @@
+"""Shoulder, axilla, axilla folds and mid-axilla points (Table 1, points 4-9).
+
+* Temporary axilla: the highest stack section in which the arm is still a
+  loop of its own; the point halfway across the gap between arm and torso.
+* Shoulder point: the average of the highest points of three sagittal sections
+  just lateral of the temporary axilla (the closed curves of the shoulder
+  area), put back on the surface straight below/above on the middle section.
+* Armscye curve: the section by the plane through the temporary axilla and
+  the shoulder point that contains the front-back (y) direction.
+* Axilla: the lowest point of the armscye curve.
+* Front / back axilla folds: transverse lines across the armscye curve every
+  2 mm upward from the axilla; where a line is less than 0.8 mm longer than
+  the one below, its front and back ends.
+* Front / back mid-axilla points: on the armscye curve at half the height
+  between the shoulder point and the front / back fold.
+
+Choices made here: the temporary-axilla gap and the lateral offsets of the
+shoulder sections are named parameters; "the front and back recessed points"
+of a transverse line are its two ends on the armscye curve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from surfacing import Plane, SectionCurve
+
+from .body import Body, extreme, points_at
+from .params import ArmscyeParams
+from .results import Landmark
+
+_IDS = ("shoulder", "axilla", "front_axilla_fold", "back_axilla_fold", "front_mid_axilla", "back_mid_axilla")
+
+
+@dataclass(frozen=True, eq=False)
+class ArmscyeResult:
+    """Landmarks of one side and its armscye curve."""
+
+    landmarks: dict[str, Landmark]
+    armscye: SectionCurve | None = None
+    temporary_axilla: tuple[float, float, float] | None = None
+
+
+def _missing(side: str, reason: str) -> ArmscyeResult:
+    return ArmscyeResult({f"{k}_{side}": Landmark.missing(f"{k}_{side}", reason) for k in _IDS})
+
+
+def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None:
+    """Midpoint of the arm-torso gap in the highest section where the arm is separate."""
+    lo, hi = (f * body.scan.stature for f in p.search_range)
+    label = f"arm_{side}"
+    best = None
+    for i, z in enumerate(body.heights):
+        if not lo <= z <= hi:
+            continue
+        sec = body.stack[i]
+        torso = sec.torso
+        arms = [lp for lp in sec.loops if lp.label == label and lp.area > 500.0]
+        if torso is None or not arms:
+            continue
+        arm = max(arms, key=lambda lp: lp.area)
+        # closest pair of points between the arm and the torso loops
+        from scipy.spatial import cKDTree
+
+        d, j = cKDTree(torso.points).query(arm.points)
+        k = int(np.argmin(d))
+        mid = 0.5 * (arm.points[k] + torso.points[j[k]])
+        if best is None or z > best[2]:
+            best = np.array([mid[0], mid[1], z])
+    return best
+
+
+def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams) -> np.ndarray | None:
+    tops = []
+    curves = []
+    for off in p.shoulder_offsets_mm:
+        x = ax[0] + sgn * off
+        plane = Plane.vertical((x, ax[1], ax[2] + 40.0), 0.0)
+        sec = body.section(plane, ax[2] - 200.0, body.scan.stature)
+        cands = [lp for lp in sec.loops if abs(lp.centroid[0] - ax[1]) < 150.0]
+        if not cands:
+            continue
+        lp = max(cands, key=lambda lp: lp.points[:, 1].max())
+        c = body.fit_loop(plane, lp.points, "shoulder")
+        tops.append(extreme(c, (0.0, 0.0, 1.0)))
+        curves.append(c)
+    if not tops:
+        return None
+    avg = np.mean(tops, axis=0)
+    mid = curves[len(curves) // 2]
+    # back onto the surface: the middle section's top side at the averaged y
+    us = points_at(mid, 1, float(avg[1]))
+    if len(us):
+        pts = mid.points3d(us)
+        return pts[np.argmax(pts[:, 2])]
+    return avg
+
+
+def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
+    """Find the shoulder, axilla, fold and mid-axilla points of one side."""
+    sgn = 1.0 if side == "left" else -1.0
+    ax0 = temporary_axilla(body, side, p)
+    if ax0 is None:
+        return _missing(side, "the arm is never a separate loop (arms touching the torso?)")
+    sh = _shoulder(body, ax0, sgn, p)
+    if sh is None:
+        return _missing(side, "no shoulder sections found")
+    d = sh - ax0
+    n = np.cross(d, (0.0, 1.0, 0.0))
+    n = n / np.linalg.norm(n) * (1.0 if n[0] * sgn > 0 else -1.0)
+    plane = Plane.make(0.5 * (ax0 + sh), n, (0.0, 1.0, 0.0))
+    arm = body.curve(plane, ax0[2] - 120.0, sh[2] + 60.0)
+    out = {f"shoulder_{side}": Landmark.at(f"shoulder_{side}", sh,
+                                           "mean of the highest points of three shoulder sections")}
+    if arm is None:
+        for k in _IDS[1:]:
+            out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "no armscye curve")
+        return ArmscyeResult(out, None, tuple(ax0))
+    axilla = extreme(arm, (0.0, 0.0, -1.0))
+    out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve")
+    # transverse lines upward from the axilla
+    fold = None
+    prev = None
+    z = axilla[2] + p.fold_min_rise_mm
+    while z < sh[2]:
+        us = points_at(arm, 2, z)
+        if len(us) >= 2:
+            pts = arm.points3d(us)
+            f, b = pts[np.argmin(pts[:, 1])], pts[np.argmax(pts[:, 1])]
+            w = float(np.linalg.norm(b - f))
+            if prev is not None and w - prev < p.fold_threshold_mm:
+                fold = (f, b)
+                break
+            prev = w
+        z += p.fold_step_mm
+    if fold is None:
+        for k in _IDS[2:]:
+            out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "the armscye width never settles")
+        return ArmscyeResult(out, arm, tuple(ax0))
+    for name, pt in (("front_axilla_fold", fold[0]), ("back_axilla_fold", fold[1])):
+        out[f"{name}_{side}"] = Landmark.at(
+            f"{name}_{side}", pt, f"end of the first transverse line widening < {p.fold_threshold_mm} mm")
+    for name, fpt, pick in (("front_mid_axilla", fold[0], np.argmin), ("back_mid_axilla", fold[1], np.argmax)):
+        zm = 0.5 * (sh[2] + fpt[2])
+        us = points_at(arm, 2, zm)
+        lid = f"{name}_{side}"
+        if len(us) >= 2:
+            pts = arm.points3d(us)
+            out[lid] = Landmark.at(lid, pts[pick(pts[:, 1])], "armscye curve at half the shoulder-fold height")
+        else:
+            out[lid] = Landmark.missing(lid, "the armscye curve does not reach that height")
+    return ArmscyeResult(out, arm, tuple(ax0))

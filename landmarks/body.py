@@ -1,0 +1,117 @@
+"""The scan seen by the landmark finders: one horizontal stack of sections,
+fitted lazily, plus arbitrary plane sections restricted to a body region."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from functools import cached_property
+
+import numpy as np
+
+from surfacing import (
+    ClosedCurve,
+    FitParams,
+    Plane,
+    Scan,
+    Section,
+    SectionCurve,
+    SectionParams,
+    horizontal_sections,
+    plane_section,
+)
+from surfacing.cleaning import compact
+
+
+class Body:
+    """Sections of one canonical scan, computed once and shared by all finders.
+
+    Args:
+        scan: the canonical scan.
+        sections: sectioning parameters (the stack spacing is the study's 2 mm).
+        fit: B-spline fit parameters.
+    """
+
+    def __init__(self, scan: Scan, sections: SectionParams = SectionParams(),
+                 fit: FitParams = FitParams()) -> None:
+        self.scan = scan
+        self.section_params = sections
+        self.fit_params = fit
+        self._curves: dict[int, SectionCurve | None] = {}
+        self._regions: dict[tuple[float, float], Scan] = {}
+
+    @cached_property
+    def stack(self) -> list[Section]:
+        """Horizontal sections every ``spacing_mm`` from the crotch to the head top."""
+        s = self.scan
+        return horizontal_sections(s, s.crotch_height + self.section_params.spacing_mm,
+                                   s.stature - 0.5, self.section_params)
+
+    @cached_property
+    def heights(self) -> np.ndarray:
+        """Heights of the stack's planes (mm)."""
+        return np.array([sec.plane.origin[2] for sec in self.stack])
+
+    def index(self, z: float) -> int:
+        """Index of the stack plane nearest height ``z``."""
+        return int(np.clip(np.argmin(np.abs(self.heights - z)), 0, len(self.heights) - 1))
+
+    def torso(self, i: int) -> SectionCurve | None:
+        """The fitted torso curve of stack plane ``i`` (cached)."""
+        if i not in self._curves:
+            self._curves[i] = self.stack[i].fit("torso", self.fit_params)
+        return self._curves[i]
+
+    def fit_loop(self, plane: Plane, points: np.ndarray, label: str = "torso") -> SectionCurve:
+        """Fit a loop's points as a section curve in ``plane``."""
+        return SectionCurve(plane, ClosedCurve.fit(points, self.fit_params), label)
+
+    def region(self, z_lo: float, z_hi: float) -> Scan:
+        """The part of the scan between two heights (faster plane sections)."""
+        key = (round(z_lo, 1), round(z_hi, 1))
+        if key not in self._regions:
+            s = self.scan
+            keep = (s.vertices[:, 2] >= z_lo) & (s.vertices[:, 2] <= z_hi)
+            v, f, cr = compact(s.vertices, s.faces, keep, s.face_cross)
+            self._regions[key] = replace(s, vertices=v, faces=f, face_cross=cr)
+        return self._regions[key]
+
+    def section(self, plane: Plane, z_lo: float, z_hi: float) -> Section:
+        """Section by an arbitrary plane, of the scan between two heights; the
+        loop around the plane's origin is labelled "torso"."""
+        return plane_section(self.region(z_lo, z_hi), plane, self.section_params)
+
+    def curve(self, plane: Plane, z_lo: float, z_hi: float) -> SectionCurve | None:
+        """The fitted loop around the plane's origin (None if there is none)."""
+        sec = self.section(plane, z_lo, z_hi)
+        t = sec.torso
+        return None if t is None else self.fit_loop(plane, t.points)
+
+
+def points_at(curve: SectionCurve, axis: int, value: float) -> np.ndarray:
+    """Parameters where the world coordinate ``axis`` of a section curve equals ``value``."""
+    pl = curve.plane
+    o = np.asarray(pl.origin)[axis]
+    a, b = np.asarray(pl.xdir)[axis], pl.ydir[axis]
+
+    def f(u):
+        uv = curve.curve(u)
+        return o + a * uv[..., 0] + b * uv[..., 1] - value
+
+    return curve.curve._roots(f, curve.curve._grid())
+
+
+def extreme(curve: SectionCurve, direction, within=None) -> np.ndarray:
+    """World point of a section curve furthest along a world ``direction``."""
+    d = np.asarray(direction, dtype=float)
+    local = np.array([d @ np.asarray(curve.plane.xdir), d @ curve.plane.ydir])
+    u = curve.curve.extreme_point(local, within)
+    return curve.points3d(u)
+
+
+def midline_points(curve: SectionCurve, x: float = 0.0) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(front, back) points where a horizontal curve crosses the plane x = const."""
+    us = points_at(curve, 0, x)
+    if len(us) < 2:
+        return None, None
+    p = curve.points3d(us)
+    return p[np.argmin(p[:, 1])], p[np.argmax(p[:, 1])]

@@ -1,0 +1,50 @@
+"""Bust points (Table 1, point 13; bust steps under Results).
+
+The study takes contour lines of the bust and sets the highest point of the
+contour as the bust point: the point most prominent along the normal of the
+contour planes.  Planes parallel to the coronal plane drew the point toward
+the centre of the body, so the planes are turned outward by 35 deg.  Here the
+prominence along d = (+-sin 35 deg, -cos 35 deg, 0) is maximised on every
+horizontal torso curve of the search band (an analytic extreme point of the
+spline), and over the heights by a parabola through the best section and its
+neighbours.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .body import Body, extreme
+from .params import BustParams
+from .results import Landmark
+
+
+def find_bust(body: Body, axilla_z: float, side: str, p: BustParams) -> Landmark:
+    """The bust point of one side."""
+    sgn = 1.0 if side == "left" else -1.0
+    a = np.radians(p.contour_angle_deg)
+    d = np.array([sgn * np.sin(a), -np.cos(a), 0.0])
+    lo, hi = axilla_z - p.range_below_axilla_mm[1], axilla_z - p.range_below_axilla_mm[0]
+    rows = []
+    for i, z in enumerate(body.heights):
+        if lo <= z <= hi:
+            c = body.torso(i)
+            if c is not None:
+                q = extreme(c, d)
+                if sgn * q[0] > 0:
+                    rows.append((z, float(q @ d), q))
+    lid = f"bust_{side}"
+    if len(rows) < 3:
+        return Landmark.missing(lid, "no bust sections below the axilla")
+    vals = np.array([r[1] for r in rows])
+    k = int(np.argmax(vals))
+    if k in (0, len(rows) - 1):
+        return Landmark.at(lid, rows[k][2], f"most prominent point along the {p.contour_angle_deg:g} deg contour normal",
+                           ("the bust maximum is at the edge of the search band",))
+    v0, v1, v2 = vals[k - 1:k + 2]
+    den = v0 - 2 * v1 + v2
+    t = 0.5 * (v0 - v2) / den if den < 0 else 0.0
+    q0, q1, q2 = rows[k - 1][2], rows[k][2], rows[k + 1][2]
+    # quadratic interpolation of the point itself through the three sections
+    pt = q1 + 0.5 * t * (q2 - q0) + 0.5 * t * t * (q2 - 2 * q1 + q0)
+    return Landmark.at(lid, pt, f"most prominent point along the {p.contour_angle_deg:g} deg contour normal")

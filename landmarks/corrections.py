@@ -1,0 +1,104 @@
+"""Group corrections as named calibration profiles stored as TOML.
+
+A profile is a list of ``[[correction]]`` tables, each applying to the
+landmarks it lists when the body falls in ``group`` of ``factor`` ("bmi",
+"neck", "shoulder", "upper_body"), either as an ``offset_mm`` added to the
+position or as a ``parameter`` of the method set to ``value`` before the
+landmark is found again.  ``study`` (the published corrections) and ``none``
+ship with scanblock; a user passes a file of their own for their scanner.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, replace
+from importlib import resources
+from pathlib import Path
+
+from surfacing import ParameterError
+
+from .results import Correction, Landmark, ShapeFactors
+
+_FACTORS = ("bmi", "neck", "shoulder", "upper_body")
+
+
+@dataclass(frozen=True)
+class CorrectionRule:
+    """One rule of a profile."""
+
+    factor: str
+    group: str
+    landmarks: tuple[str, ...]
+    offset_mm: tuple[float, float, float] | None = None
+    parameter: str | None = None
+    value: float | None = None
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A named calibration profile."""
+
+    name: str
+    description: str
+    rules: tuple[CorrectionRule, ...]
+
+
+def builtin_profiles() -> list[str]:
+    """Names of the profiles that ship with scanblock."""
+    return sorted(p.name[:-5] for p in resources.files("landmarks.profiles").iterdir() if p.name.endswith(".toml"))
+
+
+def load_profile(name_or_path: str) -> Profile:
+    """A built-in profile by name, or a profile TOML file by path."""
+    if name_or_path in builtin_profiles():
+        text = resources.files("landmarks.profiles").joinpath(f"{name_or_path}.toml").read_text("utf-8")
+        where = name_or_path
+    else:
+        p = Path(name_or_path)
+        if not p.is_file():
+            raise ParameterError(f"unknown correction profile {name_or_path!r} "
+                                 f"(built in: {', '.join(builtin_profiles())}; or a TOML file)")
+        text, where = p.read_text("utf-8"), str(p)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{where}: not a valid TOML profile ({exc})") from exc
+    rules = []
+    for i, r in enumerate(data.get("correction", [])):
+        try:
+            factor, group = str(r["factor"]), str(r["group"])
+            lms = tuple(str(x) for x in r["landmarks"])
+        except (KeyError, TypeError) as exc:
+            raise ParameterError(f"{where}: correction {i + 1} needs factor, group and landmarks") from exc
+        if factor not in _FACTORS:
+            raise ParameterError(f"{where}: correction {i + 1}: factor must be one of {', '.join(_FACTORS)}")
+        off = r.get("offset_mm")
+        if off is not None and len(off) != 3:
+            raise ParameterError(f"{where}: correction {i + 1}: offset_mm needs three numbers")
+        if (off is None) == ("parameter" not in r):
+            raise ParameterError(f"{where}: correction {i + 1}: give either offset_mm or parameter and value")
+        rules.append(CorrectionRule(factor, group, lms, None if off is None else tuple(float(x) for x in off),
+                                    r.get("parameter"), None if "value" not in r else float(r["value"])))
+    return Profile(str(data.get("name", Path(where).stem)), str(data.get("description", "")), tuple(rules))
+
+
+def active_rules(profile: Profile, factors: ShapeFactors) -> list[CorrectionRule]:
+    """The rules whose group the body falls in."""
+    return [r for r in profile.rules if factors.groups.get(r.factor) == r.group]
+
+
+def apply_offsets(lm: dict[str, Landmark], rules: list[CorrectionRule]) -> tuple[dict[str, Landmark], list[Correction]]:
+    """Add the offsets of the active rules; the uncorrected position is kept."""
+    out = dict(lm)
+    done = []
+    for r in rules:
+        if r.offset_mm is None:
+            continue
+        for k in r.landmarks:
+            l = out.get(k)
+            if l is None or l.position is None:
+                continue
+            pos = tuple(a + b for a, b in zip(l.position, r.offset_mm))
+            out[k] = replace(l, position=pos, method=l.method + f"; corrected {r.factor}={r.group}")
+            done.append(Correction(k, f"{r.factor}={r.group}", r.offset_mm))
+    return out, done

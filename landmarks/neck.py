@@ -1,0 +1,149 @@
+"""Neck points (study: neck steps 1-6, Table 1 points 1-3).
+
+1. Horizontal sections 150-350 mm below the head top every 2 mm: the one with
+   the smallest girth.
+2. Sections through its centre tilted forward 1 deg at a time: the smallest
+   girth is the "minimum neck circumference".
+3. Back neck point: the back point of the lowest horizontal section whose girth
+   is within 9 % (thin group: 11 %) of the minimum neck circumference; its
+   left and right points are the temporary side neck points.
+4. Front neck point: the innermost point of the sagittal profile through the
+   front point of the minimum neck circumference.
+5. Side neck points: where the neck line crosses the plane at half the depth
+   between front and back neck points.
+6. The neck line: the back half of the step-3 section joined to the front half
+   of the section through the front neck and temporary side neck points.
+
+Choices the study leaves open, made here: the step-3 sections are horizontal
+(on the body's 2 mm stack); "back point" and "left/right points" are the
+extreme points of the fitted curve along +y and +-x; "innermost" is the local
+maximum of y on the front profile (the most posterior point of the jugular
+notch) within ``front_window_mm`` of the step-2 front point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from surfacing import ClosedCurve, Plane, SectionCurve
+
+from .body import Body, extreme, points_at
+from .params import NeckParams
+from .results import Landmark
+
+
+@dataclass(frozen=True, eq=False)
+class NeckResult:
+    """Neck landmarks and curves."""
+
+    landmarks: dict[str, Landmark]
+    min_girth_curve: SectionCurve | None = None
+    neck_line: SectionCurve | None = None
+    min_girth_mm: float | None = None
+    tilt_deg: float | None = None
+
+
+def _best_plane(points: np.ndarray) -> Plane:
+    """Least-squares plane of 3D points, normal pointing up, x axis near world x."""
+    c = points.mean(axis=0)
+    w, v = np.linalg.eigh((points - c).T @ (points - c))
+    n = v[:, 0] if v[2, 0] >= 0 else -v[:, 0]
+    return Plane.make(c, n, (1.0, 0.0, 0.0))
+
+
+def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> NeckResult:
+    """Find back neck, front neck and side neck points and the neck line.
+
+    Args:
+        body: the sections of the scan.
+        p: neck parameters.
+        deviation: girth deviation for the back neck point (defaults to
+            ``p.girth_deviation``; group corrections pass the thin group's).
+    """
+    dev = p.girth_deviation if deviation is None else deviation
+    ids = ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
+    top = body.scan.stature
+    lo, hi = top - p.search_from_top_mm[1], top - p.search_from_top_mm[0]
+    idx = [i for i, z in enumerate(body.heights) if lo <= z <= hi]
+    cands = [(i, body.torso(i)) for i in idx]
+    cands = [(i, c) for i, c in cands if c is not None]
+    if not cands:
+        return NeckResult({k: Landmark.missing(k, "no neck sections in the search range") for k in ids})
+    # step 1: minimum-girth horizontal section
+    i0, c0 = min(cands, key=lambda t: t[1].girth)
+    z0 = float(body.heights[i0])
+    cen = np.array([*c0.curve.centroid, z0])
+    # step 2: tilt forward 1 deg at a time about the section's centre
+    best, best_g, best_a = c0, c0.girth, 0.0
+    z_lo, z_hi = z0 - 200.0, z0 + 120.0
+    for a in np.arange(p.tilt_step_deg, p.tilt_max_deg + 1e-9, p.tilt_step_deg):
+        c = body.curve(Plane.tilted(cen, float(a)), z_lo, z_hi)
+        if c is not None and c.girth < best_g and c.girth > 0.5 * c0.girth:
+            best, best_g, best_a = c, c.girth, float(a)
+    # step 3: lowest horizontal section within the girth deviation
+    j, low = i0, c0
+    steps = int(p.deviation_search_mm / max(body.heights[1] - body.heights[0], 1e-9)) if len(body.heights) > 1 else 0
+    for k in range(i0 - 1, max(-1, i0 - 1 - steps), -1):
+        c = body.torso(k)
+        if c is None or (c.girth - best_g) / best_g >= dev:
+            break
+        j, low = k, c
+    back = extreme(low, (0.0, 1.0, 0.0))
+    side_l0 = extreme(low, (1.0, 0.0, 0.0))
+    side_r0 = extreme(low, (-1.0, 0.0, 0.0))
+    out = {"back_neck": Landmark.at("back_neck", back,
+                                    f"back point of the lowest section within {dev:.0%} of the minimum neck girth")}
+    # step 4: innermost point of the sagittal profile through the front of the minimum girth
+    f0 = extreme(best, (0.0, -1.0, 0.0))
+    sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - 250.0, f0[2] + 150.0)
+    front = None
+    if sag is not None:
+        wlo, whi = f0[2] - p.front_window_mm[0], f0[2] + p.front_window_mm[1]
+        maxima, _ = sag.curve.extremes_along([1.0, 0.0])  # local maxima of y (local u = +y)
+        pts = sag.points3d(maxima) if len(maxima) else np.zeros((0, 3))
+        ok = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < cen[1]) if len(pts) else np.zeros(0, bool)
+        if ok.any():
+            front = pts[ok][np.argmax(pts[ok, 1])]
+    if front is None:
+        out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",
+                                        ("no recess found on the sagittal profile",))
+        front = f0
+    else:
+        out["front_neck"] = Landmark.at("front_neck", front,
+                                        "innermost point of the sagittal profile below the minimum neck girth")
+    # step 5-6: neck line and side neck points
+    neck_line = None
+    try:
+        nrm = np.cross(side_l0 - front, side_r0 - front)
+        nrm = nrm if nrm[2] >= 0 else -nrm
+        origin = (front + side_l0 + side_r0 + back) / 4.0
+        fplane = Plane.make(origin, nrm, (1.0, 0.0, 0.0))
+        fsec = body.section(fplane, front[2] - 150.0, back[2] + 150.0).torso
+        y_cut = 0.5 * (side_l0[1] + side_r0[1])
+        front_pts = fplane.to_world(fsec.points) if fsec is not None else np.zeros((0, 3))
+        front_pts = front_pts[front_pts[:, 1] < y_cut]
+        back_pts = low.points3d(np.arange(400) / 400)
+        back_pts = back_pts[back_pts[:, 1] >= y_cut]
+        allp = np.vstack([front_pts, back_pts])
+        pl = _best_plane(allp)
+        loc = pl.to_local(allp)
+        ctr = loc.mean(axis=0)
+        order = np.argsort(np.arctan2(loc[:, 1] - ctr[1], loc[:, 0] - ctr[0]))
+        neck_line = SectionCurve(pl, ClosedCurve.fit(loc[order], body.fit_params), "neck_line")
+        y_mid = 0.5 * (front[1] + back[1])
+        us = points_at(neck_line, 1, y_mid)
+        sp = neck_line.points3d(us) if len(us) else np.zeros((0, 3))
+        for side, sgn in (("left", 1.0), ("right", -1.0)):
+            cand = sp[sgn * (sp[:, 0] - cen[0]) > 0] if len(sp) else sp
+            lid = f"side_neck_{side}"
+            if len(cand):
+                out[lid] = Landmark.at(lid, cand[np.argmax(sgn * cand[:, 0])],
+                                       "neck line at half the depth between front and back neck points")
+            else:
+                out[lid] = Landmark.missing(lid, "the neck line does not reach mid depth on this side")
+    except (ValueError, AttributeError, np.linalg.LinAlgError) as exc:
+        for side in ("left", "right"):
+            out[f"side_neck_{side}"] = Landmark.missing(f"side_neck_{side}", f"no neck line ({exc})")
+    return NeckResult(out, best, neck_line, best_g, best_a)

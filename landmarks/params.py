@@ -1,0 +1,207 @@
+"""Every number of the landmark method, named, documented and overridable.
+
+Defaults follow the study (Table 1 and the numbered steps under Results); a
+user tunes them as the Grasshopper sliders were tuned, from a TOML file
+(``--config FILE``) or one by one (``--set neck.tilt_max_deg=25``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+
+from surfacing import ParameterError
+
+
+@dataclass(frozen=True)
+class NeckParams:
+    """Neck points (study: neck steps 1-6).
+
+    Attributes:
+        search_from_top_mm: the minimum-girth horizontal section is sought
+            this far below the top of the head (study: 150-350 mm).
+        spacing_mm: spacing of the horizontal neck sections (study: 2 mm).
+        tilt_step_deg: forward tilt added per tilted section (study: 1 deg).
+        tilt_max_deg: largest forward tilt tried.
+        girth_deviation: the back neck point lies on the lowest horizontal
+            section whose girth exceeds the minimum neck girth by less than
+            this fraction (study: 9 %; the thin group's 11 % is a correction).
+        deviation_search_mm: how far below the minimum section that is sought.
+        front_window_mm: (below, above) the front point of the minimum neck
+            girth, the height window in which the sagittal profile's innermost
+            point is the front neck point.
+    """
+
+    search_from_top_mm: tuple[float, float] = (150.0, 350.0)
+    spacing_mm: float = 2.0
+    tilt_step_deg: float = 1.0
+    tilt_max_deg: float = 30.0
+    girth_deviation: float = 0.09
+    deviation_search_mm: float = 120.0
+    front_window_mm: tuple[float, float] = (70.0, 10.0)
+
+
+@dataclass(frozen=True)
+class ArmscyeParams:
+    """Shoulder, axilla, axilla folds and mid-axilla points (Table 1, 4-9).
+
+    Attributes:
+        spacing_mm: spacing of the horizontal sections searched for the
+            temporary axilla (highest level where arm and torso separate).
+        search_range: fractions of stature searched for the temporary axilla.
+        shoulder_offsets_mm: lateral offsets, from the temporary axilla, of the
+            sagittal sections whose highest points are averaged into the
+            shoulder point (study: 3 closed curves of the shoulder area).
+        fold_step_mm: spacing of the transverse lines across the armscye curve
+            from the axilla upward.
+        fold_threshold_mm: the axilla folds are at the first line whose width
+            grows by less than this over the previous one (study: 0.8).
+        fold_min_rise_mm: the fold search starts this far above the axilla.
+    """
+
+    spacing_mm: float = 2.0
+    search_range: tuple[float, float] = (0.62, 0.85)
+    shoulder_offsets_mm: tuple[float, ...] = (15.0, 25.0, 35.0)
+    fold_step_mm: float = 2.0
+    fold_threshold_mm: float = 0.8
+    fold_min_rise_mm: float = 10.0
+
+
+@dataclass(frozen=True)
+class WaistParams:
+    """Waist points (Table 1, 10-12).
+
+    Attributes:
+        spacing_mm: sections every this many mm from axilla to crotch (study: 2 mm).
+        range_margin_mm: the search stops this far short of axilla and crotch.
+        midline_band_mm: the back and front centre points are read where the
+            section crosses the mid-sagittal plane x = 0.
+    """
+
+    spacing_mm: float = 2.0
+    range_margin_mm: float = 40.0
+    midline_band_mm: float = 0.0
+
+
+@dataclass(frozen=True)
+class BustParams:
+    """Bust point (Table 1, 13).
+
+    Attributes:
+        contour_angle_deg: the contour planes are turned this far outward from
+            the coronal plane (study: 35 deg).
+        spacing_mm: spacing of the horizontal sections searched.
+        range_below_axilla_mm: (from, to) depth below the temporary axilla searched.
+    """
+
+    contour_angle_deg: float = 35.0
+    spacing_mm: float = 2.0
+    range_below_axilla_mm: tuple[float, float] = (20.0, 200.0)
+
+
+@dataclass(frozen=True)
+class ShapeParams:
+    """Body-shape factors and group criteria (Table 2).
+
+    Attributes:
+        density_kg_l: body density turning scan volume into mass.
+        volume_spacing_mm: spacing of the sections that integrate the volume.
+        bmi_thin, bmi_obese: BMI < thin is "thin", >= obese is "obese" (WHO).
+        neck_slope_forward, neck_slope_backward: neck slope <= forward is
+            "forward", >= backward is "backward".
+        shoulder_raised_deg, shoulder_sloped_deg: shoulder slope <= raised is
+            "raised", >= sloped is "sloped".
+        upper_body_forward_deg, upper_body_backward_deg: upper-body slope
+            <= forward is "forward", >= backward is "backward".
+    """
+
+    density_kg_l: float = 1.01
+    volume_spacing_mm: float = 5.0
+    bmi_thin: float = 18.5
+    bmi_obese: float = 25.0
+    neck_slope_forward: float = 0.70
+    neck_slope_backward: float = 0.89
+    shoulder_raised_deg: float = 21.5
+    shoulder_sloped_deg: float = 26.0
+    upper_body_forward_deg: float = 9.5
+    upper_body_backward_deg: float = 13.6
+
+
+@dataclass(frozen=True)
+class LandmarkParams:
+    """All parameters of the landmark method."""
+
+    neck: NeckParams = field(default_factory=NeckParams)
+    armscye: ArmscyeParams = field(default_factory=ArmscyeParams)
+    waist: WaistParams = field(default_factory=WaistParams)
+    bust: BustParams = field(default_factory=BustParams)
+    shape: ShapeParams = field(default_factory=ShapeParams)
+
+    def to_dict(self) -> dict:
+        """Nested plain dict (tuples as lists)."""
+        return dataclasses.asdict(self)
+
+    def with_overrides(self, values: dict) -> "LandmarkParams":
+        """A copy with ``{"group": {"name": value}}`` or ``{"group.name": value}`` applied."""
+        flat: dict[str, object] = {}
+        for k, v in values.items():
+            if isinstance(v, dict):
+                for k2, v2 in v.items():
+                    flat[f"{k}.{k2}"] = v2
+            else:
+                flat[k] = v
+        groups = {f.name: getattr(self, f.name) for f in fields(self)}
+        for key, val in flat.items():
+            if "." not in key:
+                raise ParameterError(f"parameter {key!r} must be written group.name")
+            g, name = key.split(".", 1)
+            if g not in groups:
+                raise ParameterError(f"unknown parameter group {g!r} (one of {', '.join(groups)})")
+            cur = groups[g]
+            types = {f.name: f for f in fields(cur)}
+            if name not in types:
+                raise ParameterError(f"unknown parameter {key!r}")
+            groups[g] = replace(cur, **{name: _coerce(getattr(cur, name), val, key)})
+        return LandmarkParams(**groups)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> "LandmarkParams":
+        """Defaults overridden by a TOML file of ``[group] name = value`` tables."""
+        p = Path(path)
+        if not p.is_file():
+            raise ParameterError(f"{p}: no such configuration file")
+        try:
+            data = tomllib.loads(p.read_text(encoding="utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise ParameterError(f"{p}: not a valid TOML file ({exc})") from exc
+        return cls().with_overrides(data)
+
+
+def _coerce(current, value, key: str):
+    """Convert ``value`` (from TOML or the command line) to the type of ``current``."""
+    try:
+        if isinstance(value, str) and not isinstance(current, str):
+            value = tomllib.loads(f"v = {value}")["v"]
+        if isinstance(current, tuple):
+            out = tuple(type(current[0])(x) for x in value) if current else tuple(value)
+            if len(current) and len(out) != len(current) and len(current) == 2:
+                raise ValueError("needs two values")
+            return out
+        if isinstance(current, bool):
+            return bool(value)
+        return type(current)(value)
+    except (ValueError, TypeError, tomllib.TOMLDecodeError) as exc:
+        raise ParameterError(f"parameter {key}: cannot use {value!r} ({exc})") from exc
+
+
+def parse_assignments(items: list[str]) -> dict:
+    """``["neck.tilt_max_deg=25", ...]`` -> ``{"neck.tilt_max_deg": "25"}``."""
+    out = {}
+    for it in items:
+        if "=" not in it:
+            raise ParameterError(f"--set takes group.name=value, got {it!r}")
+        k, v = it.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out

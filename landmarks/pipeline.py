@@ -1,0 +1,153 @@
+"""All 15 landmarks of a scan, the body-shape groups and the corrections."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from surfacing import FitParams, Scan, SectionCurve, SectionParams
+
+from .armscye import find_armscye
+from .back import find_back
+from .body import Body
+from .bust import find_bust
+from .corrections import Profile, active_rules, apply_offsets, load_profile
+from .neck import find_neck
+from .params import LandmarkParams
+from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
+from .shape import shape_factors
+from .waist import find_waist
+
+
+@dataclass(frozen=True, eq=False)
+class LandmarkResult:
+    """Landmarks of one scan with the curves they were found on."""
+
+    scan: Scan
+    landmarks: dict[str, Landmark]
+    factors: ShapeFactors
+    corrections: tuple[Correction, ...]
+    profile: str
+    curves: dict[str, SectionCurve] = field(default_factory=dict)
+    params: LandmarkParams = field(default_factory=LandmarkParams)
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def position(self, lid: str, frame: str = "canonical") -> np.ndarray | None:
+        """A landmark's position, canonical mm or in the scan's own frame."""
+        l = self.landmarks[lid]
+        if l.position is None:
+            return None
+        p = np.asarray(l.position)
+        return p if frame == "canonical" else self.scan.frame.to_scan(p[None])[0]
+
+    def to_dict(self) -> dict:
+        """The documented JSON form (schema ``scanblock.landmarks/0.1``)."""
+        fr = self.scan.frame
+        found = {k: l for k, l in self.landmarks.items() if l.found}
+        scan_pos = fr.to_scan(np.array([l.position for l in found.values()])) if found else np.zeros((0, 3))
+        return {
+            "schema": LANDMARK_SCHEMA,
+            "source": self.scan.source,
+            "units": fr.units,
+            "frame": fr.to_dict(),
+            "landmarks": {k: [float(x) for x in p] for k, p in zip(found, scan_pos)},
+            "landmarks_canonical_mm": {k: list(l.position) for k, l in found.items()},
+            "missing": {k: l.missing_reason for k, l in self.landmarks.items() if not l.found},
+            "details": {k: {"method": l.method, "warnings": list(l.warnings),
+                            "uncorrected_canonical_mm": None if l.uncorrected is None else list(l.uncorrected)}
+                        for k, l in self.landmarks.items()},
+            "shape": self.factors.to_dict(),
+            "profile": self.profile,
+            "corrections": [{"landmark": c.landmark, "group": c.group, "offset_mm": list(c.offset_mm),
+                             "note": c.note} for c in self.corrections],
+            "stature_mm": self.scan.stature,
+            "parameters": self.params.to_dict(),
+        }
+
+    def to_csv(self) -> str:
+        """One row per landmark: id, scan-frame x y z, canonical x y z, corrected flag."""
+        rows = ["id,x,y,z,x_mm,y_mm,z_mm,found,corrected"]
+        fixed = {c.landmark for c in self.corrections}
+        for k in LANDMARK_IDS:
+            l = self.landmarks[k]
+            if l.found:
+                s = self.position(k, "scan")
+                c = l.position
+                rows.append(f"{k},{s[0]:.6g},{s[1]:.6g},{s[2]:.6g},{c[0]:.3f},{c[1]:.3f},{c[2]:.3f},1,{int(k in fixed)}")
+            else:
+                rows.append(f"{k},,,,,,,0,0")
+        return "\n".join(rows) + "\n"
+
+
+def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
+                   profile: str | Profile = "none", weight_kg: float | None = None,
+                   sections: SectionParams = SectionParams(), fit: FitParams = FitParams()) -> LandmarkResult:
+    """Find the 15 landmarks (left and right), shape factors, groups and corrections.
+
+    Args:
+        scan: a canonical scan (:func:`surfacing.prepare_scan`).
+        params: the method's parameters.
+        profile: correction profile name ("none", "study") or a :class:`Profile`.
+        weight_kg: the subject's weight for the BMI; else estimated from volume.
+        sections, fit: sectioning and fitting parameters.
+
+    Returns:
+        Every landmark ID of :data:`LANDMARK_IDS`, found or missing with a reason.
+    """
+    prof = load_profile(profile) if isinstance(profile, str) else profile
+    t = {"start": time.perf_counter()}
+    body = Body(scan, sections, fit)
+    lm: dict[str, Landmark] = {}
+    curves: dict[str, SectionCurve] = {}
+    neck = find_neck(body, params.neck)
+    lm.update(neck.landmarks)
+    for name, c in (("neck_min_girth", neck.min_girth_curve), ("neck_line", neck.neck_line)):
+        if c is not None:
+            curves[name] = c
+    t["neck"] = time.perf_counter()
+    ax_z = []
+    for side in ("left", "right"):
+        r = find_armscye(body, side, params.armscye)
+        lm.update(r.landmarks)
+        if r.armscye is not None:
+            curves[f"armscye_{side}"] = r.armscye
+        if r.temporary_axilla is not None:
+            ax_z.append(r.temporary_axilla[2])
+    t["armscye"] = time.perf_counter()
+    axilla_z = float(np.mean(ax_z)) if ax_z else 0.75 * scan.stature
+    w = find_waist(body, axilla_z, params.waist)
+    lm.update(w.landmarks)
+    if w.waistline is not None:
+        curves["waistline"] = w.waistline
+    t["waist"] = time.perf_counter()
+    for side in ("left", "right"):
+        lm[f"bust_{side}"] = find_bust(body, axilla_z, side, params.bust)
+    t["bust"] = time.perf_counter()
+    for side in ("left", "right"):
+        lm.update(find_back(body, side, lm))
+    t["back"] = time.perf_counter()
+    factors = shape_factors(body, lm, params.shape, weight_kg)
+    t["shape"] = time.perf_counter()
+    rules = active_rules(prof, factors)
+    done: list[Correction] = []
+    for r in rules:
+        if r.parameter is None:
+            continue
+        p2 = params.with_overrides({r.parameter: r.value})
+        again = find_neck(body, p2.neck, p2.neck.girth_deviation).landmarks if r.parameter.startswith("neck.") else {}
+        for k in r.landmarks:
+            if k in again and again[k].found and lm[k].found:
+                new, old = np.asarray(again[k].position), np.asarray(lm[k].position)
+                lm[k] = replace(again[k], uncorrected=lm[k].uncorrected,
+                                method=again[k].method + f"; corrected {r.factor}={r.group}")
+                done.append(Correction(k, f"{r.factor}={r.group}", tuple(float(x) for x in new - old),
+                                       f"{r.parameter} = {r.value}"))
+    lm, offs = apply_offsets(lm, rules)
+    done += offs
+    t["corrections"] = time.perf_counter()
+    ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}
+    keys = list(t)
+    timings = {k: t[k] - t[keys[i - 1]] for i, k in enumerate(keys) if i}
+    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings)

@@ -1,0 +1,101 @@
+"""Waist points (Table 1, points 10-12; waist steps under Results).
+
+Sections every 2 mm from the axilla level to the crotch.  The back centre
+profile (where each section crosses the mid-sagittal plane at the back) is
+fitted as a smooth curve; its most recessed point (most anterior, least y) is
+the back waist point.  The front waist point is where the section at that
+height crosses the mid-sagittal plane at the front; the side waist points are
+on that section at half the depth between front and back waist points.
+
+Choices made here: "most recessed toward the inside of the body on the back"
+is the minimum of y along the back centre line (the bottom of the lumbar
+curve), found as a local minimum of the smoothed profile, not a raw sample;
+the search leaves ``range_margin_mm`` at both ends so that the buttocks and
+the scapulae bound the hollow.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from surfacing import OpenCurve, SectionCurve
+
+from .body import Body, midline_points, points_at
+from .params import WaistParams
+from .results import Landmark
+
+
+@dataclass(frozen=True, eq=False)
+class WaistResult:
+    """Waist landmarks, the waistline and the back centre profile."""
+
+    landmarks: dict[str, Landmark]
+    waistline: SectionCurve | None = None
+    back_profile: OpenCurve | None = None
+
+
+def _missing(reason: str) -> WaistResult:
+    ids = ("back_waist", "front_waist", "side_waist_left", "side_waist_right")
+    return WaistResult({k: Landmark.missing(k, reason) for k in ids})
+
+
+def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark], SectionCurve | None]:
+    """Front and side waist points and the waistline at height ``z``."""
+    c = body.torso(body.index(z))
+    if c is None:
+        return {}, None
+    front, back = midline_points(c, p.midline_band_mm)
+    out = {}
+    if front is None:
+        return {}, c
+    out["front_waist"] = Landmark.at("front_waist", front, "waist section on the mid-sagittal plane, front")
+    y_mid = 0.5 * (front[1] + back[1])
+    us = points_at(c, 1, y_mid)
+    pts = c.points3d(us) if len(us) else np.zeros((0, 3))
+    for side, sgn in (("left", 1.0), ("right", -1.0)):
+        lid = f"side_waist_{side}"
+        cand = pts[sgn * pts[:, 0] > 0] if len(pts) else pts
+        if len(cand):
+            out[lid] = Landmark.at(lid, cand[np.argmax(sgn * cand[:, 0])], "waist section at half the depth")
+        else:
+            out[lid] = Landmark.missing(lid, "the waist section does not reach mid depth")
+    return out, c
+
+
+def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
+    """Find back, front and side waist points between the axilla and the crotch."""
+    lo = body.scan.crotch_height + p.range_margin_mm
+    hi = axilla_z - p.range_margin_mm
+    zs, ys = [], []
+    for i, z in enumerate(body.heights):
+        if lo <= z <= hi:
+            c = body.torso(i)
+            if c is None:
+                continue
+            _, back = midline_points(c, p.midline_band_mm)
+            if back is not None:
+                zs.append(z)
+                ys.append(back[1])
+    if len(zs) < 8:
+        return _missing("too few waist sections cross the mid-sagittal plane")
+    prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)
+    _, minima = prof.extremes_along([1.0, 0.0])
+    if len(minima):
+        pts = prof(minima)
+        k = int(np.argmin(pts[:, 0]))
+        y_b, z_b = pts[k]
+        method = "most recessed point of the back centre profile"
+        warn: tuple[str, ...] = ()
+    else:
+        u = np.linspace(0, 1, 400)
+        pts = prof(u)
+        y_b, z_b = pts[np.argmin(pts[:, 0])]
+        method = "least posterior point of the back centre profile (no hollow)"
+        warn = ("the back profile has no hollow between axilla and crotch",)
+    lm, line = waist_at(body, float(z_b), p)
+    lm["back_waist"] = Landmark.at("back_waist", (0.0 + p.midline_band_mm, y_b, z_b), method, warn)
+    for k in ("front_waist", "side_waist_left", "side_waist_right"):
+        lm.setdefault(k, Landmark.missing(k, "no waist section at the back waist height"))
+    return WaistResult(lm, line, prof)
