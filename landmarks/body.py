@@ -65,24 +65,31 @@ class Body:
         """Fit a loop's points as a section curve in ``plane``."""
         return SectionCurve(plane, ClosedCurve.fit(points, self.fit_params), label)
 
-    def region(self, z_lo: float, z_hi: float) -> Scan:
-        """The part of the scan between two heights (faster plane sections)."""
-        key = (round(z_lo, 1), round(z_hi, 1))
+    def region(self, z_lo: float, z_hi: float, centre=None, radius: float | None = None) -> Scan:
+        """The part of the scan between two heights, optionally within ``radius``
+        of a vertical axis through ``centre`` (faster plane sections)."""
+        key = (round(z_lo, 1), round(z_hi, 1), None if centre is None else tuple(np.round(centre[:2], 1)), radius)
         if key not in self._regions:
             s = self.scan
             keep = (s.vertices[:, 2] >= z_lo) & (s.vertices[:, 2] <= z_hi)
+            if centre is not None and radius is not None:
+                d = s.vertices[:, :2] - np.asarray(centre[:2])
+                keep &= np.einsum("ij,ij->i", d, d) <= radius * radius
             v, f, cr = compact(s.vertices, s.faces, keep, s.face_cross)
             self._regions[key] = replace(s, vertices=v, faces=f, face_cross=cr)
         return self._regions[key]
 
-    def section(self, plane: Plane, z_lo: float, z_hi: float) -> Section:
-        """Section by an arbitrary plane, of the scan between two heights; the
-        loop around the plane's origin is labelled "torso"."""
-        return plane_section(self.region(z_lo, z_hi), plane, self.section_params)
+    def section(self, plane: Plane, z_lo: float, z_hi: float, centre=None,
+                radius: float | None = None) -> Section:
+        """Section by an arbitrary plane, of the scan between two heights (and
+        within ``radius`` of ``centre``); the loop around the plane's origin is
+        labelled "torso"."""
+        return plane_section(self.region(z_lo, z_hi, centre, radius), plane, self.section_params)
 
-    def curve(self, plane: Plane, z_lo: float, z_hi: float) -> SectionCurve | None:
+    def curve(self, plane: Plane, z_lo: float, z_hi: float, centre=None,
+              radius: float | None = None) -> SectionCurve | None:
         """The fitted loop around the plane's origin (None if there is none)."""
-        sec = self.section(plane, z_lo, z_hi)
+        sec = self.section(plane, z_lo, z_hi, centre, radius)
         t = sec.torso
         return None if t is None else self.fit_loop(plane, t.points)
 

@@ -15,8 +15,10 @@
    of the section through the front neck and temporary side neck points.
 
 Choices the study leaves open, made here: the step-3 sections are horizontal
-(on the body's 2 mm stack); "back point" and "left/right points" are the
-extreme points of the fitted curve along +y and +-x; "innermost" is the local
+(on the body's 2 mm stack); the "back point" and the front point of the
+minimum girth are where the curves cross the sagittal plane through the neck
+centre (the back of the neck is too flat for an extreme point to be stable);
+the "left/right points" are the extreme points along +-x; "innermost" is the local
 maximum of y on the front profile (the most posterior point of the jugular
 notch) within ``front_window_mm`` of the step-2 front point.
 """
@@ -29,7 +31,7 @@ import numpy as np
 
 from surfacing import ClosedCurve, Plane, SectionCurve
 
-from .body import Body, extreme, points_at
+from .body import Body, extreme, midline_points, points_at
 from .params import NeckParams
 from .results import Landmark
 
@@ -53,6 +55,15 @@ def _best_plane(points: np.ndarray) -> Plane:
     return Plane.make(c, n, (1.0, 0.0, 0.0))
 
 
+def _midline_front(curve: SectionCurve, x: float) -> np.ndarray:
+    """Front point of a (possibly tilted) neck curve on the plane x = const."""
+    us = points_at(curve, 0, x)
+    if len(us) >= 2:
+        p = curve.points3d(us)
+        return p[np.argmin(p[:, 1])]
+    return extreme(curve, (0.0, -1.0, 0.0))
+
+
 def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> NeckResult:
     """Find back neck, front neck and side neck points and the neck line.
 
@@ -66,7 +77,12 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     ids = ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
     top = body.scan.stature
     lo, hi = top - p.search_from_top_mm[1], top - p.search_from_top_mm[0]
-    idx = [i for i, z in enumerate(body.heights) if lo <= z <= hi]
+    idx = [i for i, z in enumerate(body.heights) if lo <= z <= hi and body.stack[i].torso is not None]
+    if idx:
+        # fit only around the shortest raw loop: the fitted girths decide among those
+        raw = np.array([body.stack[i].torso.length for i in idx])
+        k = int(np.argmin(raw))
+        idx = idx[max(0, k - p.refine_sections): k + p.refine_sections + 1]
     cands = [(i, body.torso(i)) for i in idx]
     cands = [(i, c) for i, c in cands if c is not None]
     if not cands:
@@ -77,9 +93,11 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     cen = np.array([*c0.curve.centroid, z0])
     # step 2: tilt forward 1 deg at a time about the section's centre
     best, best_g, best_a = c0, c0.girth, 0.0
-    z_lo, z_hi = z0 - 200.0, z0 + 120.0
+    # only the neck matters: a cylinder about the section's centre
+    reach = p.region_radius_factor * c0.girth / (2.0 * np.pi)
+    z_lo, z_hi = z0 - reach * np.tan(np.radians(p.tilt_max_deg)) - 10.0, z0 + reach
     for a in np.arange(p.tilt_step_deg, p.tilt_max_deg + 1e-9, p.tilt_step_deg):
-        c = body.curve(Plane.tilted(cen, float(a)), z_lo, z_hi)
+        c = body.curve(Plane.tilted(cen, float(a)), z_lo, z_hi, cen, reach)
         if c is not None and c.girth < best_g and c.girth > 0.5 * c0.girth:
             best, best_g, best_a = c, c.girth, float(a)
     # step 3: lowest horizontal section within the girth deviation
@@ -90,13 +108,15 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
         if c is None or (c.girth - best_g) / best_g >= dev:
             break
         j, low = k, c
-    back = extreme(low, (0.0, 1.0, 0.0))
+    back = midline_points(low, float(cen[0]))[1]
+    if back is None:
+        back = extreme(low, (0.0, 1.0, 0.0))
     side_l0 = extreme(low, (1.0, 0.0, 0.0))
     side_r0 = extreme(low, (-1.0, 0.0, 0.0))
     out = {"back_neck": Landmark.at("back_neck", back,
                                     f"back point of the lowest section within {dev:.0%} of the minimum neck girth")}
     # step 4: innermost point of the sagittal profile through the front of the minimum girth
-    f0 = extreme(best, (0.0, -1.0, 0.0))
+    f0 = _midline_front(best, float(cen[0]))
     sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - 250.0, f0[2] + 150.0)
     front = None
     if sag is not None:

@@ -32,6 +32,11 @@ class NeckParams:
         front_window_mm: (below, above) the front point of the minimum neck
             girth, the height window in which the sagittal profile's innermost
             point is the front neck point.
+        region_radius_factor: the tilted sections cut only the scan within this
+            many neck radii of the neck axis (a speed-up; a section leaving the
+            region is bridged and rejected by its girth).
+        refine_sections: the minimum is first located on the raw loops; this
+            many sections on either side of it are fitted to decide.
     """
 
     search_from_top_mm: tuple[float, float] = (150.0, 350.0)
@@ -41,6 +46,8 @@ class NeckParams:
     girth_deviation: float = 0.09
     deviation_search_mm: float = 120.0
     front_window_mm: tuple[float, float] = (70.0, 10.0)
+    region_radius_factor: float = 2.0
+    refine_sections: int = 5
 
 
 @dataclass(frozen=True)
