@@ -72,6 +72,36 @@ def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | No
     return best
 
 
+def coronal_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None:
+    """Armpit from the coronal section when the arm never separates from the
+    torso: the highest strongly concave, downward-facing point (a curvature
+    minimum) of the outline on that side within the search range."""
+    sgn = 1.0 if side == "left" else -1.0
+    lo, hi = (f * body.scan.stature for f in p.search_range)
+    zc = 0.5 * (lo + hi)
+    i = body.index(zc)
+    t = body.torso(i)
+    yc = float(t.curve.centroid[1]) if t is not None else 0.0
+    c = body.curve(Plane.vertical((0.0, yc, zc), 90.0), lo - 100.0, hi + 100.0)
+    if c is None:
+        return None
+    us = c.curve.curvature_extrema("min")
+    if not len(us):
+        return None
+    k = c.curve.curvature(us)
+    pts = c.points3d(us)
+    d = c.curve.derivative(us, 1)
+    # outward normal of a counter-clockwise loop, as a world vector: the armpit faces down
+    nrm = np.outer(d[:, 1], c.plane.xdir) - np.outer(d[:, 0], c.plane.ydir)
+    down = nrm[:, 2] < -0.5 * np.linalg.norm(nrm, axis=1)
+    ok = (down & (k < -1.0 / p.crease_radius_mm) & (sgn * pts[:, 0] > p.crease_min_x_mm)
+          & (pts[:, 2] >= lo) & (pts[:, 2] <= hi))
+    if not ok.any():
+        return None
+    q = pts[ok]
+    return q[np.argmax(q[:, 2])]
+
+
 def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams) -> np.ndarray | None:
     tops = []
     curves = []
@@ -102,8 +132,12 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     """Find the shoulder, axilla, fold and mid-axilla points of one side."""
     sgn = 1.0 if side == "left" else -1.0
     ax0 = temporary_axilla(body, side, p)
+    note: tuple[str, ...] = ()
     if ax0 is None:
-        return _missing(side, "the arm is never a separate loop (arms touching the torso?)")
+        ax0 = coronal_axilla(body, side, p)
+        note = ("the arm never separates from the torso: armpit from the coronal outline",)
+    if ax0 is None:
+        return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
     sh = _shoulder(body, ax0, sgn, p)
     if sh is None:
         return _missing(side, "no shoulder sections found")
@@ -113,13 +147,13 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     plane = Plane.make(0.5 * (ax0 + sh), n, (0.0, 1.0, 0.0))
     arm = body.curve(plane, ax0[2] - 120.0, sh[2] + 60.0)
     out = {f"shoulder_{side}": Landmark.at(f"shoulder_{side}", sh,
-                                           "mean of the highest points of three shoulder sections")}
+                                           "mean of the highest points of three shoulder sections", note)}
     if arm is None:
         for k in _IDS[1:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "no armscye curve")
         return ArmscyeResult(out, None, tuple(ax0))
     axilla = extreme(arm, (0.0, 0.0, -1.0))
-    out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve")
+    out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
     # transverse lines upward from the axilla
     fold = None
     prev = None

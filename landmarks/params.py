@@ -66,6 +66,10 @@ class ArmscyeParams:
         fold_threshold_mm: the axilla folds are at the first line whose width
             grows by less than this over the previous one (study: 0.8).
         fold_min_rise_mm: the fold search starts this far above the axilla.
+        crease_radius_mm: when the arm touches the torso, the armpit is the
+            highest point of the coronal outline curving concavely tighter
+            than this radius...
+        crease_min_x_mm: ...at least this far from the mid-sagittal plane.
     """
 
     spacing_mm: float = 2.0
@@ -74,6 +78,8 @@ class ArmscyeParams:
     fold_step_mm: float = 2.0
     fold_threshold_mm: float = 0.8
     fold_min_rise_mm: float = 10.0
+    crease_radius_mm: float = 40.0
+    crease_min_x_mm: float = 60.0
 
 
 @dataclass(frozen=True)
