@@ -14,6 +14,7 @@ from .params import (
     LandmarkParams,
     NeckParams,
     ShapeParams,
+    StackParams,
     WaistParams,
     parse_assignments,
 )
@@ -23,6 +24,6 @@ from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeF
 __all__ = [
     "ArmscyeParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
-    "ShapeParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
+    "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
     "parse_assignments",
 ]

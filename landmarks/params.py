@@ -16,13 +16,28 @@ from surfacing import ParameterError
 
 
 @dataclass(frozen=True)
+class StackParams:
+    """The horizontal stack every finder reads (crotch to head top).
+
+    Attributes:
+        spacing_mm: distance between sections (study: 2 mm for the neck and
+            waist searches).
+    """
+
+    spacing_mm: float = 2.0
+
+    def __post_init__(self) -> None:
+        if not self.spacing_mm > 0:
+            raise ParameterError(f"stack.spacing_mm must be positive, got {self.spacing_mm}")
+
+
+@dataclass(frozen=True)
 class NeckParams:
     """Neck points (study: neck steps 1-6).
 
     Attributes:
         search_from_top_mm: the minimum-girth horizontal section is sought
             this far below the top of the head (study: 150-350 mm).
-        spacing_mm: spacing of the horizontal neck sections (study: 2 mm).
         tilt_step_deg: forward tilt added per tilted section (study: 1 deg).
         tilt_max_deg: largest forward tilt tried.
         girth_deviation: the back neck point lies on the lowest horizontal
@@ -40,7 +55,6 @@ class NeckParams:
     """
 
     search_from_top_mm: tuple[float, float] = (150.0, 350.0)
-    spacing_mm: float = 2.0
     tilt_step_deg: float = 1.0
     tilt_max_deg: float = 30.0
     girth_deviation: float = 0.09
@@ -55,9 +69,8 @@ class ArmscyeParams:
     """Shoulder, axilla, axilla folds and mid-axilla points (Table 1, 4-9).
 
     Attributes:
-        spacing_mm: spacing of the horizontal sections searched for the
-            temporary axilla (highest level where arm and torso separate).
-        search_range: fractions of stature searched for the temporary axilla.
+        search_range: fractions of stature searched for the temporary axilla
+            (the highest section in which the arm is a loop of its own).
         shoulder_offsets_mm: lateral offsets, from the temporary axilla, of the
             sagittal sections whose highest points are averaged into the
             shoulder point (study: 3 closed curves of the shoulder area).
@@ -72,7 +85,6 @@ class ArmscyeParams:
         crease_min_x_mm: ...at least this far from the mid-sagittal plane.
     """
 
-    spacing_mm: float = 2.0
     search_range: tuple[float, float] = (0.62, 0.85)
     shoulder_offsets_mm: tuple[float, ...] = (15.0, 25.0, 35.0)
     fold_step_mm: float = 2.0
@@ -87,15 +99,13 @@ class WaistParams:
     """Waist points (Table 1, 10-12).
 
     Attributes:
-        spacing_mm: sections every this many mm from axilla to crotch (study: 2 mm).
         range_margin_mm: the search stops this far short of axilla and crotch.
-        midline_band_mm: the back and front centre points are read where the
-            section crosses the mid-sagittal plane x = 0.
+        midline_x_mm: the back and front centre points are read where the
+            section crosses the mid-sagittal plane x = this.
     """
 
-    spacing_mm: float = 2.0
     range_margin_mm: float = 40.0
-    midline_band_mm: float = 0.0
+    midline_x_mm: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -105,12 +115,10 @@ class BustParams:
     Attributes:
         contour_angle_deg: the contour planes are turned this far outward from
             the coronal plane (study: 35 deg).
-        spacing_mm: spacing of the horizontal sections searched.
         range_below_axilla_mm: (from, to) depth below the temporary axilla searched.
     """
 
     contour_angle_deg: float = 35.0
-    spacing_mm: float = 2.0
     range_below_axilla_mm: tuple[float, float] = (20.0, 200.0)
 
 
@@ -146,6 +154,7 @@ class ShapeParams:
 class LandmarkParams:
     """All parameters of the landmark method."""
 
+    stack: StackParams = field(default_factory=StackParams)
     neck: NeckParams = field(default_factory=NeckParams)
     armscye: ArmscyeParams = field(default_factory=ArmscyeParams)
     waist: WaistParams = field(default_factory=WaistParams)
@@ -155,6 +164,22 @@ class LandmarkParams:
     def to_dict(self) -> dict:
         """Nested plain dict (tuples as lists)."""
         return dataclasses.asdict(self)
+
+    def to_toml(self) -> str:
+        """The parameters as a TOML file that :meth:`from_toml` reads back,
+        with each field's documentation as a comment."""
+        lines = ["# scanblock landmark parameters (defaults follow the study)", ""]
+        for f in fields(self):
+            group = getattr(self, f.name)
+            lines.append(f"[{f.name}]")
+            docs = _field_docs(type(group))
+            for g in fields(group):
+                v = getattr(group, g.name)
+                if g.name in docs:
+                    lines.append(f"# {docs[g.name]}")
+                lines.append(f"{g.name} = {_toml_value(v)}")
+            lines.append("")
+        return "\n".join(lines)
 
     def with_overrides(self, values: dict) -> "LandmarkParams":
         """A copy with ``{"group": {"name": value}}`` or ``{"group.name": value}`` applied."""
@@ -190,6 +215,36 @@ class LandmarkParams:
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ParameterError(f"{p}: not a valid TOML file ({exc})") from exc
         return cls().with_overrides(data)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def _field_docs(cls) -> dict[str, str]:
+    """One-line descriptions of a parameter class's attributes, from its docstring."""
+    out: dict[str, str] = {}
+    cur = None
+    for line in (cls.__doc__ or "").splitlines():
+        t = line.strip()
+        if ":" in t and t.split(":", 1)[0].replace("_", "").replace(", ", "").isalnum() and line.startswith("        ") \
+                and not line.startswith("            "):
+            name, text = t.split(":", 1)
+            cur = [n.strip() for n in name.split(",")]
+            for n in cur:
+                out[n] = text.strip()
+        elif cur and line.startswith("            ") and t:
+            for n in cur:
+                out[n] += " " + t
+        else:
+            cur = None
+    return out
 
 
 def _coerce(current, value, key: str):

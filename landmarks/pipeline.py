@@ -91,14 +91,15 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         params: the method's parameters.
         profile: correction profile name ("none", "study") or a :class:`Profile`.
         weight_kg: the subject's weight for the BMI; else estimated from volume.
-        sections, fit: sectioning and fitting parameters.
+        sections, fit: sectioning and fitting parameters (the stack spacing
+            comes from ``params.stack``).
 
     Returns:
         Every landmark ID of :data:`LANDMARK_IDS`, found or missing with a reason.
     """
     prof = load_profile(profile) if isinstance(profile, str) else profile
     t = {"start": time.perf_counter()}
-    body = Body(scan, sections, fit)
+    body = Body(scan, replace(sections, spacing_mm=params.stack.spacing_mm), fit)
     lm: dict[str, Landmark] = {}
     curves: dict[str, SectionCurve] = {}
     neck = find_neck(body, params.neck)

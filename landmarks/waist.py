@@ -46,7 +46,7 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
     c = body.torso(body.index(z))
     if c is None:
         return {}, None
-    front, back = midline_points(c, p.midline_band_mm)
+    front, back = midline_points(c, p.midline_x_mm)
     out = {}
     if front is None:
         return {}, c
@@ -74,7 +74,7 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
             c = body.torso(i)
             if c is None:
                 continue
-            _, back = midline_points(c, p.midline_band_mm)
+            _, back = midline_points(c, p.midline_x_mm)
             if back is not None:
                 zs.append(z)
                 ys.append(back[1])
@@ -95,7 +95,7 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
         method = "least posterior point of the back centre profile (no hollow)"
         warn = ("the back profile has no hollow between axilla and crotch",)
     lm, line = waist_at(body, float(z_b), p)
-    lm["back_waist"] = Landmark.at("back_waist", (0.0 + p.midline_band_mm, y_b, z_b), method, warn)
+    lm["back_waist"] = Landmark.at("back_waist", (0.0 + p.midline_x_mm, y_b, z_b), method, warn)
     for k in ("front_waist", "side_waist_left", "side_waist_right"):
         lm.setdefault(k, Landmark.missing(k, "no waist section at the back waist height"))
     return WaistResult(lm, line, prof)

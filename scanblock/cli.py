@@ -48,6 +48,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="group corrections: none, study, or a TOML profile file (default %(default)s)")
     p.add_argument("--weight", type=float, help="body weight in kg for the BMI (default: from scan volume)")
 
+    sub.add_parser("defaults", help="print the default landmark parameters as a TOML file for --config")
+
     p = sub.add_parser("info", help="units, frame and cleaning report of a scan")
     _add_scan_options(p)
     return ap
@@ -116,6 +118,11 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_sections(args)
         if args.command == "landmarks":
             return _cmd_landmarks(args)
+        if args.command == "defaults":
+            from landmarks import LandmarkParams
+
+            print(LandmarkParams().to_toml())
+            return 0
         return _cmd_info(args)
     except ScanError as exc:
         msg = " ".join(str(exc).split())

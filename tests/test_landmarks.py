@@ -161,3 +161,14 @@ def test_cli_landmarks(tmp_path, average_path):
         assert r.returncode == 2, bad
         assert len(r.stderr.strip().splitlines()) == 1 and r.stderr.startswith("scanblock: error:")
         assert not out.exists()
+
+
+def test_default_configuration_round_trips(tmp_path):
+    r = _cli("defaults")
+    assert r.returncode == 0 and "[neck]" in r.stdout and "contour_angle_deg = 35.0" in r.stdout
+    assert "girth_deviation = 0.09" in r.stdout and "fold_threshold_mm = 0.8" in r.stdout
+    cfg = tmp_path / "d.toml"
+    cfg.write_text(r.stdout)
+    assert LandmarkParams.from_toml(cfg) == LandmarkParams()
+    cfg.write_text(r.stdout.replace("tilt_step_deg = 1.0", "tilt_step_deg = 2.0"))
+    assert LandmarkParams.from_toml(cfg).neck.tilt_step_deg == 2.0
