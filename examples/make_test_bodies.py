@@ -39,9 +39,9 @@ Scan-like variants of some of them: a surface point cloud (trimesh sampling),
 (under the arms, between the legs, top of the head), metres instead of mm,
 Y up instead of Z up, yaw of up to +/-10 deg, and an offset origin.
 
-23 clean bodies and 15 variants, 38 files (~21 MB). Deterministic (fixed
+23 clean bodies and 15 variants, 38 files (~20 MB). Deterministic (fixed
 seeds; the clean ``thin``/``normal``/``obese`` files are byte-identical to the
-committed samples). Takes about 20 s on 2 CPU cores once anny's model data
+committed samples). Takes 15-20 s on 2 CPU cores once anny's model data
 is cached.
 
 Usage::
@@ -570,11 +570,13 @@ def main(argv=None) -> int:
             "frame": {"units": var.units, "up": var.up, "facing": "+Z" if var.up == "+Y" else "-Y",
                       "yaw_deg": var.yaw_deg, "offset_mm": list(var.offset_mm),
                       "canonical_to_file": np.round(m, 9).tolist(),
-                      "note": "file = canonical_to_file @ [x_mm, y_mm, z_mm, 1] (canonical before yaw)"},
+                      "note": "file xyz = (canonical_to_file @ [x, y, z, 1])[:3] for canonical mm x, y, z; "
+                              "it holds the yaw, the offset, the axis change and the unit scale"},
             "corruption": {"points": var.points, "noise_sigma_mm": var.noise_mm, "holes": var.holes,
                            "seed": 1000 + k, "landmarks_in_holes": in_holes},
             "vertices": int(len(v_file)),
-            "landmark_vertices": None,
+            # same vertices as the clean mesh unless faces or vertices were removed or resampled
+            "landmark_vertices": None if (var.holes or var.points) else base["landmark_vertices"],
             "landmarks_canonical_mm": base["landmarks_canonical_mm"],
             "landmarks_file": {lk: _r(apply(m, p), nd) for lk, p in ref.items()},
             "auxiliary_canonical_mm": base["auxiliary_canonical_mm"],

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Reference ("ground-truth") positions of the 15 upper-body landmarks on anny bodies.
+"""Reference ("ground-truth") positions of the upper-body landmarks on anny bodies.
 
-scanblock's landmark stage finds the 15 upper-body landmarks of the published
-method on a scan. To test how accurate it is, this module gives, for each
-landmark, the vertex (or the few vertices to average) of the anny body model
+scanblock's landmark stage finds the upper-body landmarks of the published
+method on a scan. To test how accurate it is, this module gives, for each of
+the 18 landmark points below, the vertex (or the few vertices to average) of the anny body model
 that marks it. Because anny bodies of every shape and pose share one mesh
 topology, the same vertex indices give a reference position on any anny body:
 thin or heavy, neck forward, shoulders raised, leaning, and so on.
@@ -25,16 +25,16 @@ by rendering them). The subject's left is +X, front -Y, up +Z:
   deepest (most posterior) point of the front profile between chin and
   sternum, where the neck meets the chest. ``back_neck`` is where the back
   profile turns from the upper-back slope into the straighter neck
-  (cervicale). They lie at 0.82 and 0.85 of stature, which is the ratio of
-  suprasternale and cervicale height in adult women (ANSUR II: 0.816 and
-  0.856). ``side_neck`` is on the first edge loop of the neck above the
+  (cervicale). They lie at 0.82 and 0.85 of stature, close to the mean
+  suprasternale and cervicale heights of adult women in anthropometric
+  surveys (about 0.82 and 0.86 of stature). ``side_neck`` is on the first edge loop of the neck above the
   shoulder flare, at mid depth of the neck, where the front view outline of
   the neck turns into the shoulder line.
 * ``shoulder``: on the shoulder line in the coronal plane through the
   shoulder joint (anny bone ``upperarm01``), where the line bends down into
   the deltoid (tangent about 40 deg). It is at 0.81 of stature, and the two
-  points are 356-368 mm apart on the samples (ANSUR II women: biacromial
-  breadth ~365 mm). On a heavy body it stays over the bone, about 20 mm
+  points are 356-368 mm apart on the samples (surveys of adult women: mean
+  biacromial breadth about 360-365 mm). On a heavy body it stays over the bone, about 20 mm
   medial to the deltoid's bend.
 * ``axilla``: the apex of the gap between arm and chest. It is the saddle of
   the underside of the armpit, found by casting rays up between arm and
@@ -42,16 +42,19 @@ by rendering them). The subject's left is +X, front -Y, up +Z:
   back.
 * ``front_axilla_fold`` / ``back_axilla_fold``: the upper end of the crease
   between arm and chest (at the front) and between arm and back (at the
-  back). Seen in oblique views, horizontal sections still show a notch a few
-  mm deep there.
+  back). There, horizontal sections still show a notch a few mm deep
+  between arm and torso; above it the crease fades out (checked in oblique
+  views).
 * ``bust``: the centroid of the 16-vertex nipple ring (the nipple cap of the
   MakeHuman mesh). The nipple points a little outward, so it lies 3-5 mm
   behind and ~20 mm lateral to the most anterior point of the breast.
 * Waist: ``back_waist`` is the deepest point of the lumbar curve on the back
-  mid-line. ``front_waist`` and ``side_waist`` are on the same torso edge
-  loop, and that loop runs through the level of the smallest torso girth.
-  ``side_waist`` is the mean of the loop's two most lateral vertices. The loop
-  is not horizontal: its front is about 20 mm higher than its back.
+  mid-line. ``front_waist`` and ``side_waist`` are on the torso edge loop
+  through it. On the thin and average samples that loop lies at the level of
+  the smallest torso girth (within 25 mm), and its front is ~25 mm higher than
+  its back. On female_high_bmi the girth hardly changes from 1010 to 1070 mm,
+  and the loop (1000-1010 mm) stays at the anatomical level. ``side_waist`` is
+  the mean of the loop's two most lateral vertices.
 
 Running this file writes ``examples/data/reference_landmarks.json``, the
 reference positions on the three committed sample meshes (it needs only
