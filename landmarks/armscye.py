@@ -145,7 +145,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     n = np.cross(d, (0.0, 1.0, 0.0))
     n = n / np.linalg.norm(n) * (1.0 if n[0] * sgn > 0 else -1.0)
     plane = Plane.make(0.5 * (ax0 + sh), n, (0.0, 1.0, 0.0))
-    arm = body.curve(plane, ax0[2] - 120.0, sh[2] + 60.0)
+    arm = body.curve(plane, ax0[2] - p.armscye_below_mm, sh[2] + p.armscye_above_mm)
     out = {f"shoulder_{side}": Landmark.at(f"shoulder_{side}", sh,
                                            "mean of the highest points of three shoulder sections", note)}
     if arm is None:
@@ -153,7 +153,13 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "no armscye curve")
         return ArmscyeResult(out, None, tuple(ax0))
     axilla = extreme(arm, (0.0, 0.0, -1.0))
-    out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
+    if axilla[2] < ax0[2] - p.armscye_below_mm + 2.0:
+        # the plane ran down the arm: the curve is cut at the region's floor
+        axilla = np.asarray(ax0, dtype=float)
+        out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "temporary axilla (armscye curve open below)",
+                                            note + ("the armscye section is not a closed ring below the armpit",))
+    else:
+        out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
     # transverse lines upward from the axilla
     fold = None
     prev = None

@@ -18,9 +18,10 @@ Choices the study leaves open, made here: the step-3 sections are horizontal
 (on the body's 2 mm stack); the "back point" and the front point of the
 minimum girth are where the curves cross the sagittal plane through the neck
 centre (the back of the neck is too flat for an extreme point to be stable);
-the "left/right points" are the extreme points along +-x; "innermost" is the local
-maximum of y on the front profile (the most posterior point of the jugular
-notch) within ``front_window_mm`` of the step-2 front point.
+the "left/right points" are the extreme points along +-x; "innermost" is the
+point of the front profile deepest inside the profile's convex hull (the
+bottom of the hollow above the sternum, however the neck leans) within
+``front_window_mm`` below the step-2 front point.
 """
 
 from __future__ import annotations
@@ -62,6 +63,32 @@ def _midline_front(curve: SectionCurve, x: float) -> np.ndarray:
         p = curve.points3d(us)
         return p[np.argmin(p[:, 1])]
     return extreme(curve, (0.0, -1.0, 0.0))
+
+
+def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams) -> np.ndarray | None:
+    """Deepest point of the front profile's hollow below the neck: the point of
+    the sagittal curve furthest inside the convex hull of the front profile
+    within the height window (a chin-to-chest chord bridges the hollow)."""
+    from scipy.spatial import ConvexHull
+
+    u = np.arange(4096) / 4096
+    pts = sag.points3d(u)
+    wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
+    sel = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < y_centre)
+    if sel.sum() < 5:
+        return None
+    q = pts[sel][:, 1:]  # (y, z)
+    hull = ConvexHull(q)
+    # distance of each point inside the hull's front-facing edges (normals toward -y)
+    best, depth = None, p.min_recess_mm
+    for a, b, c in hull.equations:
+        if a >= 0:  # edge facing backwards: not the front envelope
+            continue
+        d = -(q @ np.array([a, b]) + c)
+        k = int(np.argmax(d))
+        if d[k] > depth:
+            best, depth = pts[sel][k], d[k]
+    return best
 
 
 def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> NeckResult:
@@ -120,12 +147,7 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - 250.0, f0[2] + 150.0)
     front = None
     if sag is not None:
-        wlo, whi = f0[2] - p.front_window_mm[0], f0[2] + p.front_window_mm[1]
-        maxima, _ = sag.curve.extremes_along([1.0, 0.0])  # local maxima of y (local u = +y)
-        pts = sag.points3d(maxima) if len(maxima) else np.zeros((0, 3))
-        ok = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < cen[1]) if len(pts) else np.zeros(0, bool)
-        if ok.any():
-            front = pts[ok][np.argmax(pts[ok, 1])]
+        front = _innermost(sag, f0, float(cen[1]), p)
     if front is None:
         out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",
                                         ("no recess found on the sagittal profile",))

@@ -44,9 +44,10 @@ class NeckParams:
             section whose girth exceeds the minimum neck girth by less than
             this fraction (study: 9 %; the thin group's 11 % is a correction).
         deviation_search_mm: how far below the minimum section that is sought.
-        front_window_mm: (below, above) the front point of the minimum neck
-            girth, the height window in which the sagittal profile's innermost
-            point is the front neck point.
+        front_window_mm: (from, to) depth below the front point of the minimum
+            neck girth: the window of the sagittal profile whose innermost point
+            (deepest inside its convex hull) is the front neck point.
+        min_recess_mm: a hollow shallower than this is no front neck point.
         region_radius_factor: the tilted sections cut only the scan within this
             many neck radii of the neck axis (a speed-up; a section leaving the
             region is bridged and rejected by its girth).
@@ -59,7 +60,8 @@ class NeckParams:
     tilt_max_deg: float = 30.0
     girth_deviation: float = 0.09
     deviation_search_mm: float = 120.0
-    front_window_mm: tuple[float, float] = (70.0, 10.0)
+    front_window_mm: tuple[float, float] = (10.0, 110.0)
+    min_recess_mm: float = 1.0
     region_radius_factor: float = 2.0
     refine_sections: int = 5
 
@@ -79,6 +81,8 @@ class ArmscyeParams:
         fold_threshold_mm: the axilla folds are at the first line whose width
             grows by less than this over the previous one (study: 0.8).
         fold_min_rise_mm: the fold search starts this far above the axilla.
+        armscye_below_mm, armscye_above_mm: the armscye section is cut from
+            this far below the temporary axilla to this far above the shoulder.
         crease_radius_mm: when the arm touches the torso, the armpit is the
             highest point of the coronal outline curving concavely tighter
             than this radius...
@@ -86,11 +90,13 @@ class ArmscyeParams:
     """
 
     search_range: tuple[float, float] = (0.62, 0.85)
-    shoulder_offsets_mm: tuple[float, ...] = (15.0, 25.0, 35.0)
+    shoulder_offsets_mm: tuple[float, ...] = (30.0, 40.0, 50.0)
     fold_step_mm: float = 2.0
     fold_threshold_mm: float = 0.8
     fold_min_rise_mm: float = 10.0
     crease_radius_mm: float = 40.0
+    armscye_below_mm: float = 40.0
+    armscye_above_mm: float = 60.0
     crease_min_x_mm: float = 60.0
 
 

@@ -33,6 +33,8 @@ class SectionParams:
         cluster_mm: points of a point-cloud slab closer than this belong to one loop.
         torso_reference: fraction of stature where the torso loop is first
             identified (the loop around the body axis), then tracked.
+        self_close_fraction: an open chain whose ends are closer than this
+            fraction of its length is closed on itself.
     """
 
     spacing_mm: float = 2.0
@@ -44,6 +46,7 @@ class SectionParams:
     cluster_spacings: float = 6.0
     cluster_mm: float = 15.0
     torso_reference: float = 0.65
+    self_close_fraction: float = 0.25
 
     def __post_init__(self) -> None:
         if not self.spacing_mm > 0:
@@ -176,9 +179,11 @@ class Section:
 def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -> list[Loop]:
     """Turn the chains of one plane into closed, counter-clockwise loops.
 
-    Open chains (cut through a hole in the scan) are joined end to start with
-    the nearest open chain (possibly themselves) by a straight span, greedily,
-    and flagged as bridged.
+    Open chains (cut through a hole in the scan) are closed on themselves when
+    their gap is a small part of their length (a torso cut under the arm must
+    not be joined to the arm); otherwise joined end to start with the nearest
+    open chain (possibly themselves) by a straight span, greedily.  Bridged
+    loops are flagged.
     """
     loops: list[Loop] = []
     open_ = [p for p, c in chains if not c and len(p) >= 2]
@@ -192,7 +197,8 @@ def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -
         while True:
             end = cur[-1]
             self_gap = float(np.linalg.norm(cur[0] - end))
-            if open_:
+            clen = float(np.linalg.norm(np.diff(cur, axis=0), axis=1).sum())
+            if open_ and self_gap > params.self_close_fraction * clen:
                 d = [float(np.linalg.norm(o[0] - end)) for o in open_]
                 j = int(np.argmin(d))
                 if d[j] < self_gap:

@@ -1,0 +1,155 @@
+"""Landmark accuracy against vertex-defined ground truth on generated bodies,
+reported like the study (its Tables 5-10) and per ISO 20685-1.
+
+The bodies and their truth come from ``examples/make_test_bodies.py`` (anny
+bodies: BMI groups, neck forward/backward, shoulders raised/sloped, upper body
+leaning, arms touching, and scan-like variants: point clouds, noise, holes, m,
+Y-up, yaw).  For every landmark height and group: n, mean of truth and of the
+algorithm, mean difference (B - A), SD, paired t-test p, the 95 % CI of the
+mean difference and whether it lies inside +-4 mm; then the 3D error.
+
+Heights are compared in the study's sense; where the study defines a point by
+another one, the truth follows that definition: front and side waist at the
+back waist's height, mid-axilla points at half the height between the shoulder
+and the fold.  Scapular and back protrusion points have no anatomical truth.
+
+    python examples/make_test_bodies.py --out /tmp/scanblock_bodies   # needs anny + torch
+    python benchmarks/accuracy.py --bodies /tmp/scanblock_bodies [--profile none] [--out report.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from landmarks import LANDMARK_IDS, find_landmarks
+from surfacing import ScanError, prepare_scan
+
+TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
+FACTORS = ("bmi", "neck", "shoulder", "upper_body", "arms")
+
+
+def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
+    """Reference heights under the study's definitions."""
+    z = {k: float(v[2]) for k, v in t.items()}
+    if "back_waist" in z:
+        for k in ("front_waist", "side_waist_left", "side_waist_right"):
+            z[k] = z["back_waist"]
+    for side in ("left", "right"):
+        for kind in ("front", "back"):
+            sh, fold = f"shoulder_{side}", f"{kind}_axilla_fold_{side}"
+            if sh in z and fold in z:
+                z[f"{kind}_mid_axilla_{side}"] = 0.5 * (z[sh] + z[fold])
+    return z
+
+
+def run(bodies_dir: Path, profile: str) -> list[dict]:
+    truth = json.loads((bodies_dir / "truth.json").read_text())
+    records = truth["bodies"]
+    rows = []
+    for b in records:
+        path = bodies_dir / b["file"]
+        t0 = time.perf_counter()
+        try:
+            scan = prepare_scan(path)
+            res = find_landmarks(scan, profile=profile)
+        except ScanError as exc:
+            rows.append({"name": b["name"], "error": str(exc), "groups": b.get("groups", {})})
+            continue
+        dt = time.perf_counter() - t0
+        tf = {k: np.asarray(v, dtype=float) for k, v in b["landmarks_file"].items()}
+        tc = {k: scan.frame.to_canonical(v[None])[0] for k, v in tf.items()}
+        for k, v in b.get("auxiliary_canonical_mm", {}).items():
+            tc.setdefault(k, np.asarray(v))  # no file-frame version: only for clean bodies
+        th = truth_heights(tc)
+        found = {k: l.found for k, l in res.landmarks.items()}
+        alg = {k: np.asarray(l.position) for k, l in res.landmarks.items() if l.found}
+        rows.append({"name": b["name"], "groups": b.get("groups", {}), "kind": b.get("kind", ""),
+                     "corruption": b.get("corruption"), "found": found, "alg": alg, "truth": tc,
+                     "truth_z": th, "seconds": dt, "bmi_group": res.factors.groups.get("bmi")})
+    return rows
+
+
+def height_table(rows: list[dict], lid: str, factor: str | None) -> list[str]:
+    out = []
+    groups = defaultdict(list)
+    for r in rows:
+        if "error" in r or lid not in r["alg"] or lid not in r["truth_z"]:
+            continue
+        g = "all" if factor is None else r["groups"].get(factor, "?")
+        groups[g].append((r["truth_z"][lid], r["alg"][lid][2]))
+    for g, pairs in sorted(groups.items()):
+        a = np.array([p[0] for p in pairs])
+        b = np.array([p[1] for p in pairs])
+        d = b - a
+        n = len(d)
+        sd = float(d.std(ddof=1)) if n > 1 else float("nan")
+        if n > 1 and sd > 0:
+            p = float(stats.ttest_rel(b, a).pvalue)
+            half = float(stats.t.ppf(0.975, n - 1) * sd / np.sqrt(n))
+        else:
+            p, half = float("nan"), float("nan")
+        lo, hi = d.mean() - half, d.mean() + half
+        ok = "yes" if (n > 1 and -TOLERANCE_MM <= lo and hi <= TOLERANCE_MM) else "no"
+        out.append(f"| {lid} | {factor or '-'} | {g} | {n} | {a.mean():.1f} | {b.mean():.1f} | {d.mean():+.1f} | "
+                   f"{sd:.1f} | {p:.3f} | [{lo:+.1f}, {hi:+.1f}] | {ok} |")
+    return out
+
+
+def report(rows: list[dict], profile: str) -> str:
+    ok = [r for r in rows if "error" not in r]
+    lines = [f"# Landmark accuracy ({len(ok)} of {len(rows)} bodies processed, profile `{profile}`)", ""]
+    for r in rows:
+        if "error" in r:
+            lines.append(f"- {r['name']}: error: {r['error']}")
+    n_found = sum(sum(r["found"].values()) for r in ok)
+    lines += [f"Landmarks found: {n_found} of {26 * len(ok)}.", ""]
+    missing = defaultdict(list)
+    for r in ok:
+        for k, f in r["found"].items():
+            if not f:
+                missing[k].append(r["name"])
+    for k, names in missing.items():
+        lines.append(f"- missing {k}: {', '.join(names)}")
+    secs = [r["seconds"] for r in ok]
+    if secs:
+        lines += ["", f"Time per body (load + landmarks): median {np.median(secs):.2f} s, max {max(secs):.2f} s", ""]
+    lines += ["## Heights: algorithm (B) - reference (A), mm", "",
+              "| landmark | factor | group | n | mean A | mean B | mean dif | SD | p | 95 % CI | inside ±4 |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for lid in LANDMARK_IDS:
+        if lid.startswith(("scapular", "back_protrusion")):
+            continue
+        for f in (None, *FACTORS):
+            lines += height_table(ok, lid, f)
+    lines += ["", "## 3D error, mm (reference points with an anatomical truth)", "",
+              "| landmark | n | mean | p95 | max |", "| --- | --- | --- | --- | --- |"]
+    for lid in LANDMARK_IDS:
+        e = [float(np.linalg.norm(r["alg"][lid] - r["truth"][lid])) for r in ok
+             if lid in r["alg"] and lid in r["truth"]]
+        if e:
+            lines.append(f"| {lid} | {len(e)} | {np.mean(e):.1f} | {np.percentile(e, 95):.1f} | {max(e):.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bodies", default="/tmp/scanblock_bodies")
+    ap.add_argument("--profile", default="none")
+    ap.add_argument("--out", help="also write the report here")
+    args = ap.parse_args()
+    rows = run(Path(args.bodies), args.profile)
+    text = report(rows, args.profile)
+    print(text)
+    if args.out:
+        Path(args.out).write_text(text)
+
+
+if __name__ == "__main__":
+    main()

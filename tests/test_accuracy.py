@@ -1,0 +1,48 @@
+"""Landmark heights against vertex-defined references on the bundled samples.
+
+The references (examples/data/reference_landmarks.json) are anny template
+vertices placed at the anatomical landmarks (examples/reference_landmarks.py)
+and checked on renders.  The study's geometric definitions do not coincide with
+the anatomical ones everywhere, so the bounds are the current accuracy with a
+margin: they catch regressions, they do not claim the ISO 20685 target (see
+benchmarks/accuracy.py for the full tables).
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from landmarks import find_landmarks
+from surfacing import prepare_scan
+
+REF = json.loads((Path(__file__).parent.parent / "examples" / "data" / "reference_landmarks.json").read_text())
+
+# landmark prefix -> largest allowed |height error| in mm on the three samples
+BOUNDS = {
+    "back_neck": 20.0, "front_neck": 20.0, "side_neck": 20.0, "shoulder": 10.0, "axilla": 8.0,
+    "front_axilla_fold": 20.0, "back_axilla_fold": 10.0, "bust": 10.0, "back_waist": 30.0,
+}
+
+
+@pytest.mark.parametrize("name", ["female_thin", "female_average", "female_high_bmi"])
+def test_heights_near_references(sample_paths, name):
+    path = [p for p in sample_paths if p.stem == name][0]
+    scan = prepare_scan(path)
+    res = find_landmarks(scan)
+    ref = {k: np.asarray(v["position_mm"]) for k, v in REF["samples"][path.name]["landmarks"].items()}
+    checked = 0
+    for lid, pos in ref.items():
+        prefix = lid.replace("_left", "").replace("_right", "")
+        if prefix not in BOUNDS:
+            continue
+        truth = scan.frame.to_canonical(pos[None])[0]
+        got = np.asarray(res.landmarks[lid].position)
+        assert abs(got[2] - truth[2]) <= BOUNDS[prefix], (lid, got[2] - truth[2])
+        checked += 1
+    assert checked >= 15
+    # bust points: close in 3D too (the nipple cap centre)
+    for side in ("left", "right"):
+        truth = scan.frame.to_canonical(ref[f"bust_{side}"][None])[0]
+        assert np.linalg.norm(np.asarray(res.landmarks[f"bust_{side}"].position) - truth) < 12.0
