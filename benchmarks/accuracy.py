@@ -32,7 +32,7 @@ from landmarks import LANDMARK_IDS, find_landmarks
 from surfacing import ScanError, prepare_scan
 
 TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
-FACTORS = ("bmi", "neck", "shoulder", "upper_body", "arms")
+FACTORS = ("bmi", "neck", "shoulder", "upper_body", "arms", "input")
 
 
 def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
@@ -70,7 +70,9 @@ def run(bodies_dir: Path, profile: str) -> list[dict]:
         th = truth_heights(tc)
         found = {k: l.found for k, l in res.landmarks.items()}
         alg = {k: np.asarray(l.position) for k, l in res.landmarks.items() if l.found}
-        rows.append({"name": b["name"], "groups": b.get("groups", {}), "kind": b.get("kind", ""),
+        groups = dict(b.get("groups", {}))
+        groups["input"] = "point cloud" if "point" in str(b.get("kind", "")) else "mesh"
+        rows.append({"name": b["name"], "groups": groups, "kind": b.get("kind", ""),
                      "corruption": b.get("corruption"), "found": found, "alg": alg, "truth": tc,
                      "truth_z": th, "seconds": dt, "bmi_group": res.factors.groups.get("bmi")})
     return rows
@@ -129,12 +131,13 @@ def report(rows: list[dict], profile: str) -> str:
         for f in (None, *FACTORS):
             lines += height_table(ok, lid, f)
     lines += ["", "## 3D error, mm (reference points with an anatomical truth)", "",
-              "| landmark | n | mean | p95 | max |", "| --- | --- | --- | --- | --- |"]
+              "| landmark | input | n | mean | p95 | max |", "| --- | --- | --- | --- | --- | --- |"]
     for lid in LANDMARK_IDS:
-        e = [float(np.linalg.norm(r["alg"][lid] - r["truth"][lid])) for r in ok
-             if lid in r["alg"] and lid in r["truth"]]
-        if e:
-            lines.append(f"| {lid} | {len(e)} | {np.mean(e):.1f} | {np.percentile(e, 95):.1f} | {max(e):.1f} |")
+        for kind in ("mesh", "point cloud"):
+            e = [float(np.linalg.norm(r["alg"][lid] - r["truth"][lid])) for r in ok
+                 if lid in r["alg"] and lid in r["truth"] and r["groups"]["input"] == kind]
+            if e:
+                lines.append(f"| {lid} | {kind} | {len(e)} | {np.mean(e):.1f} | {np.percentile(e, 95):.1f} | {max(e):.1f} |")
     return "\n".join(lines) + "\n"
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from threadpoolctl import threadpool_limits
 
-from bench_sections import make_mesh
+from bench_sections import make_mesh, parse_sizes
 from landmarks import find_landmarks
 from surfacing import load_scan, prepare_scan
 
@@ -41,7 +41,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="12k,200k")
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    sizes = [int(float(s.lower().replace("k", "e3").replace("m", "e6"))) for s in args.sizes.split(",")]
+    sizes = parse_sizes(args.sizes)
     with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             path = make_mesh(n, Path(tmp))

@@ -36,6 +36,11 @@ def make_mesh(target: int, folder: Path) -> Path:
     return path
 
 
+def parse_sizes(text: str) -> list[int]:
+    """"50k,200k,1M" -> [50000, 200000, 1000000]."""
+    return [int(float(t.lower().replace("k", "e3").replace("m", "e6"))) for t in text.split(",")]
+
+
 def run_once(path: Path) -> dict[str, float]:
     t0 = time.perf_counter()
     raw = load_scan(path)
@@ -56,7 +61,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="50k,200k,1M")
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    sizes = [int(float(s.lower().replace("k", "e3").replace("m", "e6"))) for s in args.sizes.split(",")]
+    sizes = parse_sizes(args.sizes)
     with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         print(f"{'vertices':>9} {'load':>7} {'frame':>7} {'sections':>9} {'fits':>7} {'total':>7}  curves  (median s of {args.repeat})")
         for n in sizes:
