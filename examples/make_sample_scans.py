@@ -178,22 +178,31 @@ def scan_pose(model, phenotypes: dict, sample: Sample):
     The joint positions come from the posed bone heads of this body, so the
     posture is the same whatever the phenotype.
     """
+    head = bone_heads(model, phenotypes)
+    return world_to_deltas(model, limb_rotations(head, sample))
+
+
+def bone_heads(model, phenotypes: dict):
+    """A function giving the reference-pose head position of a named bone."""
     import torch
 
     with torch.no_grad():
         reference = model(phenotype_kwargs=phenotypes)
     heads = reference["bone_poses"][0, :, :3, 3].double().cpu().numpy()
     labels = list(model.bone_labels)
+    return lambda name: heads[labels.index(name)]
 
-    def head(name):
-        return heads[labels.index(name)]
 
+def limb_rotations(head, sample: Sample, arm_abduction_deg: float | None = None) -> dict:
+    """World rotations of the arm, leg and foot bones for the scanning posture
+    (``arm_abduction_deg`` overrides the sample's)."""
     wanted = {}
+    abduction_deg = sample.arm_abduction_deg if arm_abduction_deg is None else arm_abduction_deg
     for sign, side in ((1.0, "L"), (-1.0, "R")):  # L is the subject's left, at +X
         shoulder = head(f"upperarm01.{side}")
         elbow = head(f"lowerarm01.{side}")
         wrist = head(f"wrist.{side}")
-        abduction = np.radians(sample.arm_abduction_deg)
+        abduction = np.radians(abduction_deg)
         upper_dir = np.array([sign * np.sin(abduction), 0.0, -np.cos(abduction)])
         r_upper = _rotation_between(elbow - shoulder, upper_dir)
         flex = np.radians(sample.elbow_flex_deg)
@@ -207,7 +216,15 @@ def scan_pose(model, phenotypes: dict, sample: Sample):
         ankle_target = np.array([sign * sample.ankle_half_width_m, ankle[1], ankle[2]])
         wanted[f"upperleg01.{side}"] = _rotation_between(ankle - hip, ankle_target - hip)
         wanted[f"foot.{side}"] = np.eye(3)
+    return wanted
 
+
+def world_to_deltas(model, wanted: dict):
+    """local-ref pose parameters from chosen world rotations: D = G_parent^T G;
+    bones without a choice inherit their parent's G."""
+    import torch
+
+    labels = list(model.bone_labels)
     world = [np.eye(3)] * len(labels)
     deltas = np.tile(np.eye(4), (len(labels), 1, 1))
     for i, name in enumerate(labels):  # parents come before their children

@@ -215,17 +215,7 @@ def pose_parameters(model, phenotypes: dict, sample: "mss.Sample", spec: BodySpe
     whatever the trunk does. The head keeps G = identity, so the face stays
     level and looks forward.
     """
-    import torch
-
-    with torch.no_grad():
-        reference = model(phenotype_kwargs=phenotypes)
-    heads = reference["bone_poses"][0, :, :3, 3].double().cpu().numpy()
-    labels = list(model.bone_labels)
-
-    def head(name):
-        return heads[labels.index(name)]
-
-    rot = mss._rotation_between
+    head = mss.bone_heads(model, phenotypes)
     wanted = {}
     # Trunk: lean spread over three spine bones, neck flexion over two neck bones.
     g = np.eye(3)
@@ -240,30 +230,8 @@ def pose_parameters(model, phenotypes: dict, sample: "mss.Sample", spec: BodySpe
     # Clavicles: positive elevation turns the lateral end up (about -Y for the left).
     wanted["clavicle.L"] = spine01 @ _rot_y(-spec.clavicle_elev_deg)
     wanted["clavicle.R"] = spine01 @ _rot_y(spec.clavicle_elev_deg)
-
-    abduction_deg = sample.arm_abduction_deg if spec.arm_abduction_deg is None else spec.arm_abduction_deg
-    for sign, side in ((1.0, "L"), (-1.0, "R")):
-        shoulder, elbow, wrist = head(f"upperarm01.{side}"), head(f"lowerarm01.{side}"), head(f"wrist.{side}")
-        ab = np.radians(abduction_deg)
-        upper_dir = np.array([sign * np.sin(ab), 0.0, -np.cos(ab)])
-        r_upper = rot(elbow - shoulder, upper_dir)
-        flex = np.radians(sample.elbow_flex_deg)
-        fore_dir = np.cos(flex) * upper_dir + np.sin(flex) * np.array([0.0, -1.0, 0.0])
-        r_fore = rot(r_upper @ (wrist - elbow), fore_dir)
-        wanted[f"upperarm01.{side}"] = r_upper
-        wanted[f"lowerarm01.{side}"] = r_fore @ r_upper
-        hip, ankle = head(f"upperleg01.{side}"), head(f"foot.{side}")
-        target = np.array([sign * sample.ankle_half_width_m, ankle[1], ankle[2]])
-        wanted[f"upperleg01.{side}"] = rot(ankle - hip, target - hip)
-        wanted[f"foot.{side}"] = np.eye(3)
-
-    world = [np.eye(3)] * len(labels)
-    deltas = np.tile(np.eye(4), (len(labels), 1, 1))
-    for i, name in enumerate(labels):  # parents come before their children
-        parent = world[model.bone_parents[i]] if i > 0 else np.eye(3)
-        world[i] = wanted.get(name, parent)
-        deltas[i, :3, :3] = parent.T @ world[i]
-    return torch.as_tensor(deltas, dtype=model.dtype)[None]
+    wanted.update(mss.limb_rotations(head, sample, spec.arm_abduction_deg))
+    return mss.world_to_deltas(model, wanted)
 
 
 class Maker:
