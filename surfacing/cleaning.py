@@ -75,6 +75,8 @@ def compact(vertices: np.ndarray, faces: np.ndarray | None, keep_v: np.ndarray,
     """
     if faces is None:
         return vertices[keep_v], None, None
+    if keep_v.all():  # nothing to drop: keep the arrays as they are
+        return vertices, faces, cross
     fkeep = keep_v[faces].all(axis=1)
     remap = np.full(len(vertices), -1, dtype=np.int64)
     remap[keep_v] = np.arange(int(keep_v.sum()))

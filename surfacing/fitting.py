@@ -20,7 +20,7 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import ParameterError
-from .noise import estimate_noise
+from .noise import estimate_noise, fast_median
 
 
 @dataclass(frozen=True)
@@ -233,6 +233,18 @@ def _noise_rss(sigma: float, frac: np.ndarray, components: float) -> float:
     return components * sigma**2 * float(np.sum(frac**2 + (1.0 - frac) ** 2))
 
 
+def _apply_basis(c: np.ndarray, k: int, r: int) -> np.ndarray:
+    """The curve at its k*r uniform samples, B @ c, from the four control
+    points that act on each sample."""
+    _, w, _ = _periodic_system(k, r)
+    j = np.arange(k * r)
+    span, rem = j // r, j % r
+    out = np.zeros((k * r, c.shape[1]))
+    for t in range(4):
+        out += w[rem + r * t][:, None] * c[(span - t) % k]
+    return out
+
+
 def _solve_periodic(samp: np.ndarray, frac: np.ndarray, k: int, r: int, sigma: float,
                     n_raw: int, params: FitParams, components: float) -> tuple[np.ndarray, float]:
     """Penalised fit of k*r uniform samples; returns (control points, lambda)."""
@@ -291,7 +303,8 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
     if n < 4:
         raise ParameterError("a closed curve needs at least 4 points")
     seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
-    step = float(np.median(seg)) if np.median(seg) > 0 else float(seg.mean() + 1e-12)
+    med = fast_median(seg)
+    step = med if med > 0 else float(seg.mean() + 1e-12)
     sigma = max(estimate_noise(pts, True, params.noise_scale_mm, params.noise_correlation_mm),
                 params.min_noise_mm)
     noisy = sigma > params.reparameterise_above_mm
@@ -327,8 +340,7 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
         frac = np.where(du > 0, (uj - u_ext[j]) / np.where(du > 0, du, 1.0), 0.0)
         samp = p_ext[j] + frac[:, None] * (p_ext[j + 1] - p_ext[j])
         c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params, components=1)
-    spline = BSpline(periodic_knots(k), periodic_coefficients(c), 3, extrapolate="periodic")
-    res = spline(np.arange(m) / m) - samp
+    res = _apply_basis(c, k, r) - samp
     return PeriodicFit(ctrl=c, noise=sigma, lam=lam, rms=float(np.sqrt(np.mean(np.sum(res**2, axis=1)))))
 
 

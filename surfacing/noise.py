@@ -7,6 +7,12 @@ from functools import lru_cache
 import numpy as np
 
 
+def fast_median(a: np.ndarray) -> float:
+    """Median of a non-empty 1D array (upper median for even sizes)."""
+    n = len(a)
+    return float(np.partition(a, n // 2)[n // 2])
+
+
 def _leave_out_kernel(half: int, gap: int, degree: int) -> np.ndarray:
     """Weights predicting a point from neighbours at offsets gap < |s| <= half by a
     local least-squares polynomial of the given degree (centre weight 0)."""
@@ -34,7 +40,7 @@ def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0,
     if n < 12:
         return 0.0
     seg = np.linalg.norm(np.diff(np.vstack([p, p[:1]]) if closed else p, axis=0), axis=1)
-    step = float(np.median(seg[seg > 0])) if np.any(seg > 0) else 0.0
+    step = fast_median(seg[seg > 0]) if np.any(seg > 0) else 0.0
     if step <= 0:
         return 0.0
     gap = int(np.clip(round(correlation_mm / step) - 1, 0, 3))
@@ -56,7 +62,7 @@ def estimate_noise(points: np.ndarray, closed: bool, scale_mm: float = 15.0,
     e = (tan[ok, 0] * d[ok, 1] - tan[ok, 1] * d[ok, 0]) / ln[ok]
     if e.size < 3:
         return 0.0
-    mad = np.median(np.abs(e - np.median(e)))
+    mad = fast_median(np.abs(e - fast_median(e)))
     return float(1.4826 * mad / np.sqrt(1.0 + float(np.sum(w**2))))
 
 
