@@ -83,6 +83,8 @@ class ArmscyeParams:
         fold_min_rise_mm: the fold search starts this far above the axilla.
         armscye_below_mm, armscye_above_mm: the armscye section is cut from
             this far below the temporary axilla to this far above the shoulder.
+        axilla_medial_mm: the axilla is the lowest armscye point at most this
+            far medial of the temporary axilla.
         crease_radius_mm: when the arm touches the torso, the armpit is the
             highest point of the coronal outline curving concavely tighter
             than this radius...
@@ -96,6 +98,7 @@ class ArmscyeParams:
     fold_min_rise_mm: float = 10.0
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
+    axilla_medial_mm: float = 8.0
     armscye_above_mm: float = 60.0
     crease_min_x_mm: float = 60.0
 
