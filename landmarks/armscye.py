@@ -59,7 +59,7 @@ def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | No
             continue
         sec = body.stack[i]
         torso = sec.torso
-        arms = [lp for lp in sec.loops if lp.label == label and lp.area > 500.0]
+        arms = [lp for lp in sec.loops if lp.label == label and lp.area > p.min_arm_area_mm2]
         if torso is None or not arms:
             continue
         arm = max(arms, key=lambda lp: lp.area)

@@ -125,7 +125,7 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     z_lo, z_hi = z0 - reach * np.tan(np.radians(p.tilt_max_deg)) - 10.0, z0 + reach
     for a in np.arange(p.tilt_step_deg, p.tilt_max_deg + 1e-9, p.tilt_step_deg):
         c = body.curve(Plane.tilted(cen, float(a)), z_lo, z_hi, cen, reach)
-        if c is not None and c.girth < best_g and c.girth > 0.5 * c0.girth:
+        if c is not None and best_g > c.girth > p.min_tilted_fraction * c0.girth:
             best, best_g, best_a = c, c.girth, float(a)
     # step 3: lowest horizontal section within the girth deviation
     j, low = i0, c0

@@ -53,6 +53,8 @@ class NeckParams:
             region is bridged and rejected by its girth).
         refine_sections: the minimum is first located on the raw loops; this
             many sections on either side of it are fitted to decide.
+        min_tilted_fraction: a tilted section shorter than this fraction of the
+            horizontal minimum is a stray loop, not the neck.
     """
 
     search_from_top_mm: tuple[float, float] = (150.0, 350.0)
@@ -64,6 +66,7 @@ class NeckParams:
     min_recess_mm: float = 1.0
     region_radius_factor: float = 2.0
     refine_sections: int = 5
+    min_tilted_fraction: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -85,6 +88,8 @@ class ArmscyeParams:
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
             far medial of the temporary axilla.
+        min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored when
+            the arm is looked for as a loop of its own.
         crease_radius_mm: when the arm touches the torso, the armpit is the
             highest point of the coronal outline curving concavely tighter
             than this radius...
@@ -99,6 +104,7 @@ class ArmscyeParams:
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
+    min_arm_area_mm2: float = 500.0
     armscye_above_mm: float = 60.0
     crease_min_x_mm: float = 60.0
 
