@@ -12,7 +12,10 @@
 5. Side neck points: where the neck line crosses the plane at half the depth
    between front and back neck points.
 6. The neck line: the back half of the step-3 section joined to the front half
-   of the section through the front neck and temporary side neck points.
+   of the section through the front neck and temporary side neck points.  The
+   side neck points are found on the surface curve of the half they lie on;
+   the neck line returned is one periodic B-spline fitted in the best-fit
+   plane of both halves (a planar approximation, within a few mm).
 
 Choices the study leaves open, made here: the step-3 sections are horizontal
 (on the body's 2 mm stack); the "back point" and the front point of the
@@ -174,9 +177,14 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
         ctr = loc.mean(axis=0)
         order = np.argsort(np.arctan2(loc[:, 1] - ctr[1], loc[:, 0] - ctr[0]))
         neck_line = SectionCurve(pl, ClosedCurve.fit(loc[order], body.fit_params), "neck_line")
+        # side neck points on the surface curve of the half that holds mid depth
         y_mid = 0.5 * (front[1] + back[1])
-        us = points_at(neck_line, 1, y_mid)
-        sp = neck_line.points3d(us) if len(us) else np.zeros((0, 3))
+        if y_mid < y_cut and fsec is not None:
+            half = body.fit_loop(fplane, fsec.points)
+        else:
+            half = low
+        us = points_at(half, 1, y_mid)
+        sp = half.points3d(us) if len(us) else np.zeros((0, 3))
         for side, sgn in (("left", 1.0), ("right", -1.0)):
             cand = sp[sgn * (sp[:, 0] - cen[0]) > 0] if len(sp) else sp
             lid = f"side_neck_{side}"
