@@ -43,6 +43,10 @@ class NeckParams:
         girth_deviation: the back neck point lies on the lowest horizontal
             section whose girth exceeds the minimum neck girth by less than
             this fraction (study: 9 %; the thin group's 11 % is a correction).
+        deviation_reference: "tilted" measures the deviation from the minimum
+            neck circumference (the study's blue line); "horizontal" from the
+            minimum horizontal section (on the anny test bodies this puts the
+            back neck point 9 mm lower, closer to the cervicale).
         deviation_search_mm: how far below the minimum section that is sought.
         front_window_mm: (from, to) depth below the front point of the minimum
             neck girth: the window of the sagittal profile whose innermost point
@@ -61,12 +65,19 @@ class NeckParams:
     tilt_step_deg: float = 1.0
     tilt_max_deg: float = 30.0
     girth_deviation: float = 0.09
+    deviation_reference: str = "tilted"
     deviation_search_mm: float = 120.0
     front_window_mm: tuple[float, float] = (10.0, 110.0)
     min_recess_mm: float = 1.0
     region_radius_factor: float = 2.0
     refine_sections: int = 5
     min_tilted_fraction: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.deviation_reference not in ("tilted", "horizontal"):
+            raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
+        if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
+            raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")
 
 
 @dataclass(frozen=True)
@@ -239,6 +250,8 @@ def _toml_value(v) -> str:
         return "true" if v else "false"
     if isinstance(v, float):
         return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     return str(v)
 
 

@@ -172,3 +172,13 @@ def test_default_configuration_round_trips(tmp_path):
     assert LandmarkParams.from_toml(cfg) == LandmarkParams()
     cfg.write_text(r.stdout.replace("tilt_step_deg = 1.0", "tilt_step_deg = 2.0"))
     assert LandmarkParams.from_toml(cfg).neck.tilt_step_deg == 2.0
+
+
+def test_neck_deviation_reference(results):
+    scan = results["female_average"].scan
+    horiz = find_landmarks(scan, LandmarkParams().with_overrides({"neck.deviation_reference": "horizontal"}))
+    tilted = results["female_average"]
+    # a deviation measured from the (longer) horizontal minimum admits lower sections
+    assert horiz.landmarks["back_neck"].position[2] < tilted.landmarks["back_neck"].position[2] - 2.0
+    with pytest.raises(ParameterError):
+        LandmarkParams().with_overrides({"neck.deviation_reference": "sideways"})
