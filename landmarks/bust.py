@@ -19,8 +19,32 @@ from .params import BustParams
 from .results import Landmark
 
 
-def find_bust(body: Body, axilla_z: float, side: str, p: BustParams) -> Landmark:
-    """The bust point of one side."""
+def _prominent(c, d: np.ndarray, sgn: float, x_limit: float | None) -> np.ndarray | None:
+    """The point of a torso curve furthest along ``d`` on this side and medial
+    of ``x_limit`` (a torso loop joined to the arm must not give the arm)."""
+    if x_limit is None:
+        q = extreme(c, d)
+        return q if sgn * q[0] > 0 else None
+    u = np.arange(2048) / 2048
+    pts = c.points3d(u)
+    ok = (sgn * pts[:, 0] > 0) & (sgn * pts[:, 0] < sgn * x_limit)
+    if not ok.any():
+        return None
+    k = int(np.argmax(np.where(ok, pts @ d, -np.inf)))
+    local = np.array([d @ np.asarray(c.plane.xdir), d @ c.plane.ydir])
+    cand = c.curve.extremes_along(local, (u[k] - 0.01, u[k] + 0.01))[0]
+    if len(cand):
+        q = c.points3d(cand)
+        j = int(np.argmax(q @ d))
+        if sgn * q[j, 0] < sgn * x_limit:
+            return q[j]
+    return pts[k]
+
+
+def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
+              axilla_x: float | None = None) -> Landmark:
+    """The bust point of one side (medial of the temporary axilla ``axilla_x``
+    when it is known)."""
     sgn = 1.0 if side == "left" else -1.0
     a = np.radians(p.contour_angle_deg)
     d = np.array([sgn * np.sin(a), -np.cos(a), 0.0])
@@ -30,8 +54,8 @@ def find_bust(body: Body, axilla_z: float, side: str, p: BustParams) -> Landmark
         if lo <= z <= hi:
             c = body.torso(i)
             if c is not None:
-                q = extreme(c, d)
-                if sgn * q[0] > 0:
+                q = _prominent(c, d, sgn, axilla_x)
+                if q is not None:
                     rows.append((z, float(q @ d), q))
     lid = f"bust_{side}"
     if len(rows) < 3:

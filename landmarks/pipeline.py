@@ -109,6 +109,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
             curves[name] = c
     t["neck"] = time.perf_counter()
     ax_z = []
+    ax_x: dict[str, float | None] = {"left": None, "right": None}
     for side in ("left", "right"):
         r = find_armscye(body, side, params.armscye)
         lm.update(r.landmarks)
@@ -116,6 +117,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
             curves[f"armscye_{side}"] = r.armscye
         if r.temporary_axilla is not None:
             ax_z.append(r.temporary_axilla[2])
+            ax_x[side] = float(r.temporary_axilla[0])
     t["armscye"] = time.perf_counter()
     axilla_z = float(np.mean(ax_z)) if ax_z else 0.75 * scan.stature
     w = find_waist(body, axilla_z, params.waist)
@@ -124,7 +126,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         curves["waistline"] = w.waistline
     t["waist"] = time.perf_counter()
     for side in ("left", "right"):
-        lm[f"bust_{side}"] = find_bust(body, axilla_z, side, params.bust)
+        lm[f"bust_{side}"] = find_bust(body, axilla_z, side, params.bust, ax_x[side])
     t["bust"] = time.perf_counter()
     for side in ("left", "right"):
         lm.update(find_back(body, side, lm))
