@@ -9,14 +9,13 @@ Target (issue #3): under 2 s at 200k vertices.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
 import time
 from pathlib import Path
 
 from threadpoolctl import threadpool_limits
 
-from bench_sections import make_mesh, parse_sizes
+from bench_sections import make_mesh, median_runs, parse_sizes
 from landmarks import find_landmarks
 from surfacing import load_scan, prepare_scan
 
@@ -44,11 +43,7 @@ def main() -> None:
     sizes = parse_sizes(args.sizes)
     with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
-            path = make_mesh(n, Path(tmp))
-            nv = len(load_scan(path).vertices)
-            run_once(path)
-            runs = [run_once(path) for _ in range(args.repeat)]
-            med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
+            nv, med = median_runs(run_once, make_mesh(n, Path(tmp)), args.repeat)
             stages = "  ".join(f"{k} {v:.3f}" for k, v in med.items() if k not in ("total", "found"))
             print(f"{nv:>8} vertices: total {med['total']:.3f} s ({int(med['found'])}/26 found)  |  {stages}")
 

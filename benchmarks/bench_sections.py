@@ -41,6 +41,14 @@ def parse_sizes(text: str) -> list[int]:
     return [int(float(t.lower().replace("k", "e3").replace("m", "e6"))) for t in text.split(",")]
 
 
+def median_runs(run, path: Path, repeat: int) -> tuple[int, dict[str, float]]:
+    """Vertex count of ``path`` and the per-key median of ``repeat`` runs after a warm-up."""
+    nv = len(load_scan(path).vertices)
+    run(path)  # warm caches and imports
+    runs = [run(path) for _ in range(repeat)]
+    return nv, {k: statistics.median(r[k] for r in runs) for k in runs[0]}
+
+
 def run_once(path: Path) -> dict[str, float]:
     t0 = time.perf_counter()
     raw = load_scan(path)
@@ -65,11 +73,7 @@ def main() -> None:
     with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         print(f"{'vertices':>9} {'load':>7} {'frame':>7} {'sections':>9} {'fits':>7} {'total':>7}  curves  (median s of {args.repeat})")
         for n in sizes:
-            path = make_mesh(n, Path(tmp))
-            nv = len(load_scan(path).vertices)
-            run_once(path)  # warm caches and imports
-            runs = [run_once(path) for _ in range(args.repeat)]
-            med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
+            nv, med = median_runs(run_once, make_mesh(n, Path(tmp)), args.repeat)
             print(f"{nv:>9} {med['load']:7.3f} {med['frame+clean']:7.3f} {med['sections']:9.3f} "
                   f"{med['fits']:7.3f} {med['total']:7.3f}  {int(med['n_curves'])}")
 
