@@ -131,14 +131,14 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
         if c is not None and best_g > c.girth > p.min_tilted_fraction * c0.girth:
             best, best_g, best_a = c, c.girth, float(a)
     # step 3: lowest horizontal section within the girth deviation
-    j, low = i0, c0
+    low = c0
     ref_g = best_g if p.deviation_reference == "tilted" else c0.girth
     steps = int(p.deviation_search_mm / max(body.heights[1] - body.heights[0], 1e-9)) if len(body.heights) > 1 else 0
     for k in range(i0 - 1, max(-1, i0 - 1 - steps), -1):
         c = body.torso(k)
         if c is None or (c.girth - ref_g) / ref_g >= dev:
             break
-        j, low = k, c
+        low = c
     back = midline_points(low, float(cen[0]))[1]
     if back is None:
         back = extreme(low, (0.0, 1.0, 0.0))

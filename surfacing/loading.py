@@ -60,10 +60,10 @@ def _read_points_text(path: Path) -> np.ndarray:
         parts = line.replace(",", " ").replace(";", " ").split()
         try:
             vals = [float(p) for p in parts[:3]]
-        except ValueError:
+        except ValueError as exc:
             bad += 1
             if rows:  # a non-numeric row after data: corrupt file
-                raise CorruptScanError(f"{path}: non-numeric row in point cloud: {line[:40]!r}")
+                raise CorruptScanError(f"{path}: non-numeric row in point cloud: {line[:40]!r}") from exc
             continue  # header row(s)
         if len(vals) < 3:
             raise CorruptScanError(f"{path}: row with fewer than 3 coordinates: {line[:40]!r}")
