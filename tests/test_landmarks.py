@@ -182,3 +182,17 @@ def test_neck_deviation_reference(results):
     assert horiz.landmarks["back_neck"].position[2] < tilted.landmarks["back_neck"].position[2] - 2.0
     with pytest.raises(ParameterError):
         LandmarkParams().with_overrides({"neck.deviation_reference": "sideways"})
+
+
+def test_coronal_armpit_agrees_with_the_separated_arm(results):
+    # the fallback for arms touching the torso finds the same armpit where both apply
+    from landmarks import ArmscyeParams, Body
+    from landmarks.armscye import coronal_axilla, temporary_axilla
+
+    for name in ("female_thin", "female_average", "female_high_bmi"):
+        body = Body(results[name].scan)
+        for side in ("left", "right"):
+            a = temporary_axilla(body, side, ArmscyeParams())
+            b = coronal_axilla(body, side, ArmscyeParams())
+            assert a is not None and b is not None
+            assert abs(a[2] - b[2]) < 5.0 and abs(a[0] - b[0]) < 3.0, (name, side, a, b)
