@@ -128,10 +128,18 @@ class WaistParams:
         range_margin_mm: the search stops this far short of axilla and crotch.
         midline_x_mm: the back and front centre points are read where the
             section crosses the mid-sagittal plane x = this.
+        recess: "back_plane": the back waist is the deepest point below the
+            plane resting on buttocks and shoulder blades; "minimum": the
+            least posterior point of the back centre profile.
     """
 
     range_margin_mm: float = 40.0
     midline_x_mm: float = 0.0
+    recess: str = "back_plane"
+
+    def __post_init__(self) -> None:
+        if self.recess not in ("back_plane", "minimum"):
+            raise ParameterError("waist.recess must be 'back_plane' or 'minimum'")
 
 
 @dataclass(frozen=True)

@@ -7,11 +7,13 @@ the back waist point.  The front waist point is where the section at that
 height crosses the mid-sagittal plane at the front; the side waist points are
 on that section at half the depth between front and back waist points.
 
-Choices made here: "most recessed toward the inside of the body on the back"
-is the minimum of y along the back centre line (the bottom of the lumbar
-curve), found as a local minimum of the smoothed profile, not a raw sample;
-the search leaves ``range_margin_mm`` at both ends so that the buttocks and
-the scapulae bound the hollow.
+Choices made here: "the point recessed the most toward the inside of the
+body on the back plane" is the point of the smoothed back centre profile
+deepest below the back plane, the plane resting on the buttocks and the
+shoulder blades (the back-facing edge of the profile's convex hull); where the
+lumbar hollow is flat this is far better conditioned than the least-y point
+(``recess = "minimum"`` gives that instead).  The search leaves
+``range_margin_mm`` at both ends.
 """
 
 from __future__ import annotations
@@ -64,6 +66,37 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
     return out, c
 
 
+def _deepest_below_back_plane(prof: OpenCurve) -> np.ndarray | None:
+    """The point of the back profile (y, z) deepest inside the back plane: the
+    longest back-facing convex hull edge, resting on buttocks and shoulder
+    blades."""
+    from scipy.spatial import ConvexHull
+
+    q = prof(np.linspace(0.0, 1.0, 2000))
+    try:
+        hull = ConvexHull(q)
+    except Exception:  # degenerate (straight) profile
+        return None
+    # the back plane: the longest back-facing hull edge (buttocks to shoulder blades)
+    best_len, plane = 0.0, None
+    for simplex, (a, b, c) in zip(hull.simplices, hull.equations):
+        if a <= 0.5:  # only edges facing backwards (+y)
+            continue
+        ln = float(np.linalg.norm(q[simplex[0]] - q[simplex[1]]))
+        if ln > best_len:
+            best_len, plane = ln, (a, b, c, simplex)
+    if plane is None:
+        return None
+    a, b, c, simplex = plane
+    z0, z1 = sorted(q[simplex, 1])
+    inside = (q[:, 1] > z0) & (q[:, 1] < z1)
+    if not inside.any():
+        return None
+    d = np.where(inside, -(q @ np.array([a, b]) + c), -np.inf)
+    k = int(np.argmax(d))
+    return q[k] if d[k] > 0 else None
+
+
 def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
     """Find back, front and side waist points between the axilla and the crotch."""
     lo = body.scan.crotch_height + p.range_margin_mm
@@ -81,19 +114,23 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
     if len(zs) < 8:
         return _missing("too few waist sections cross the mid-sagittal plane")
     prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)
-    _, minima = prof.extremes_along([1.0, 0.0])
-    if len(minima):
-        pts = prof(minima)
-        k = int(np.argmin(pts[:, 0]))
-        y_b, z_b = pts[k]
-        method = "most recessed point of the back centre profile"
-        warn: tuple[str, ...] = ()
+    warn: tuple[str, ...] = ()
+    pt = _deepest_below_back_plane(prof) if p.recess == "back_plane" else None
+    if pt is not None:
+        y_b, z_b = pt
+        method = "deepest point of the back centre profile below the back plane"
     else:
-        u = np.linspace(0, 1, 400)
-        pts = prof(u)
-        y_b, z_b = pts[np.argmin(pts[:, 0])]
-        method = "least posterior point of the back centre profile (no hollow)"
-        warn = ("the back profile has no hollow between axilla and crotch",)
+        _, minima = prof.extremes_along([1.0, 0.0])
+        if len(minima):
+            pts = prof(minima)
+            y_b, z_b = pts[int(np.argmin(pts[:, 0]))]
+            method = "most recessed (least posterior) point of the back centre profile"
+        else:
+            u = np.linspace(0, 1, 400)
+            pts = prof(u)
+            y_b, z_b = pts[np.argmin(pts[:, 0])]
+            method = "least posterior point of the back centre profile (no hollow)"
+            warn = ("the back profile has no hollow between axilla and crotch",)
     lm, line = waist_at(body, float(z_b), p)
     lm["back_waist"] = Landmark.at("back_waist", (0.0 + p.midline_x_mm, y_b, z_b), method, warn)
     for k in ("front_waist", "side_waist_left", "side_waist_right"):
