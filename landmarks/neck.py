@@ -68,6 +68,17 @@ def _midline_front(curve: SectionCurve, x: float) -> np.ndarray:
     return extreme(curve, (0.0, -1.0, 0.0))
 
 
+def _local_max_y(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams) -> np.ndarray | None:
+    """The most posterior local maximum of y on the front profile in the window."""
+    wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
+    maxima, _ = sag.curve.extremes_along([1.0, 0.0])  # local u is world y
+    if not len(maxima):
+        return None
+    pts = sag.points3d(maxima)
+    ok = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < y_centre)
+    return pts[ok][np.argmax(pts[ok, 1])] if ok.any() else None
+
+
 def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams) -> np.ndarray | None:
     """Deepest point of the front profile's hollow below the neck: the point of
     the sagittal curve furthest inside the convex hull of the front profile
@@ -151,7 +162,10 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - 250.0, f0[2] + 150.0)
     front = None
     if sag is not None:
-        front = _innermost(sag, f0, float(cen[1]), p)
+        if p.front_recess == "local_max":
+            front = _local_max_y(sag, f0, float(cen[1]), p)
+        if front is None:
+            front = _innermost(sag, f0, float(cen[1]), p)
     if front is None:
         out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",
                                         ("no recess found on the sagittal profile",))

@@ -52,6 +52,9 @@ class NeckParams:
             neck girth: the window of the sagittal profile whose innermost point
             (deepest inside its convex hull) is the front neck point.
         min_recess_mm: a hollow shallower than this is no front neck point.
+        front_recess: "hull": the deepest point inside the profile's convex
+            hull; "local_max": the most posterior local maximum of y (the
+            literal "innermost point"), the hull where there is none.
         region_radius_factor: the tilted sections cut only the scan within this
             many neck radii of the neck axis (a speed-up; a section leaving the
             region is bridged and rejected by its girth).
@@ -69,11 +72,14 @@ class NeckParams:
     deviation_search_mm: float = 120.0
     front_window_mm: tuple[float, float] = (10.0, 110.0)
     min_recess_mm: float = 1.0
+    front_recess: str = "hull"
     region_radius_factor: float = 2.0
     refine_sections: int = 5
     min_tilted_fraction: float = 0.5
 
     def __post_init__(self) -> None:
+        if self.front_recess not in ("hull", "local_max"):
+            raise ParameterError("neck.front_recess must be 'hull' or 'local_max'")
         if self.deviation_reference not in ("tilted", "horizontal"):
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
