@@ -10,6 +10,7 @@ from .body import Body
 from .corrections import Profile, builtin_profiles, load_profile
 from .params import (
     ArmscyeParams,
+    BackParams,
     BustParams,
     LandmarkParams,
     NeckParams,
@@ -22,7 +23,7 @@ from .pipeline import LandmarkResult, find_landmarks
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
 
 __all__ = [
-    "ArmscyeParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
+    "ArmscyeParams", "BackParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
     "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
     "parse_assignments",

@@ -51,6 +51,8 @@ def _missing(side: str, reason: str) -> ArmscyeResult:
 
 def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None:
     """Midpoint of the arm-torso gap in the highest section where the arm is separate."""
+    from scipy.spatial import cKDTree
+
     lo, hi = (f * body.scan.stature for f in p.search_range)
     label = f"arm_{side}"
     best = None
@@ -64,8 +66,6 @@ def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | No
             continue
         arm = max(arms, key=lambda lp: lp.area)
         # closest pair of points between the arm and the torso loops
-        from scipy.spatial import cKDTree
-
         d, j = cKDTree(torso.points).query(arm.points)
         k = int(np.argmin(d))
         mid = 0.5 * (arm.points[k] + torso.points[j[k]])
@@ -110,8 +110,8 @@ def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams) -> np.nd
     for off in p.shoulder_offsets_mm:
         x = ax[0] + sgn * off
         plane = Plane.vertical((x, ax[1], ax[2] + 40.0), 0.0)
-        sec = body.section(plane, ax[2] - 200.0, body.scan.stature)
-        cands = [lp for lp in sec.loops if abs(lp.centroid[0] - ax[1]) < 150.0]
+        sec = body.section(plane, ax[2] - p.shoulder_region_below_mm, body.scan.stature)
+        cands = [lp for lp in sec.loops if abs(lp.centroid[0] - ax[1]) < p.shoulder_reach_mm]
         if not cands:
             continue
         lp = max(cands, key=lambda lp: lp.points[:, 1].max())

@@ -15,19 +15,20 @@ import numpy as np
 from surfacing import Plane, SectionCurve
 
 from .body import Body, points_at
+from .params import BackParams
 from .results import Landmark
 
 
-def back_line(body: Body, m1: np.ndarray, m2: np.ndarray) -> SectionCurve | None:
+def back_line(body: Body, m1: np.ndarray, m2: np.ndarray, p: BackParams) -> SectionCurve | None:
     """The section through M1 and M2 containing the y direction."""
     n = np.cross(m1 - m2, (0.0, 1.0, 0.0))
     if np.linalg.norm(n) < 1e-9:
         return None
     plane = Plane.make(0.5 * (m1 + m2), n, (0.0, 1.0, 0.0))
-    return body.curve(plane, m2[2] - 80.0, m1[2] + 80.0)
+    return body.curve(plane, m2[2] - p.region_margin_mm, m1[2] + p.region_margin_mm)
 
 
-def find_back(body: Body, side: str, lm: dict[str, Landmark]) -> dict[str, Landmark]:
+def find_back(body: Body, side: str, lm: dict[str, Landmark], p: BackParams) -> dict[str, Landmark]:
     """Scapular and back protrusion points of one side."""
     need = [f"side_neck_{side}", f"shoulder_{side}", "back_waist", f"side_waist_{side}", f"back_mid_axilla_{side}"]
     ids = (f"scapular_{side}", f"back_protrusion_{side}")
@@ -37,7 +38,7 @@ def find_back(body: Body, side: str, lm: dict[str, Landmark]) -> dict[str, Landm
     pos = {k: np.asarray(lm[k].uncorrected) for k in need}
     m1 = 0.5 * (pos[f"side_neck_{side}"] + pos[f"shoulder_{side}"])
     m2 = 0.5 * (pos["back_waist"] + pos[f"side_waist_{side}"])
-    c = back_line(body, m1, m2)
+    c = back_line(body, m1, m2, p)
     if c is None:
         return {k: Landmark.missing(k, "no back section through the line") for k in ids}
     out = {}

@@ -104,7 +104,7 @@ def points_at(curve: SectionCurve, axis: int, value: float) -> np.ndarray:
         uv = curve.curve(u)
         return o + a * uv[..., 0] + b * uv[..., 1] - value
 
-    return curve.curve._roots(f, curve.curve._grid())
+    return curve.curve.roots(f)
 
 
 def extreme(curve: SectionCurve, direction, within=None) -> np.ndarray:
@@ -115,8 +115,23 @@ def extreme(curve: SectionCurve, direction, within=None) -> np.ndarray:
     return curve.points3d(u)
 
 
+def hull_edges(q: np.ndarray, direction, min_cos: float) -> list[tuple[np.ndarray, float, np.ndarray]]:
+    """Edges of the convex hull of 2D points whose outward normal points along
+    ``direction`` by more than ``min_cos``: (unit normal, offset, vertex pair).
+    The depth of a point inside such an edge is ``-(q @ normal + offset)``."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = ConvexHull(q)
+    except (QhullError, ValueError):  # degenerate (straight) outline
+        return []
+    d = np.asarray(direction, dtype=float)
+    return [(eq[:2], float(eq[2]), simplex) for simplex, eq in zip(hull.simplices, hull.equations)
+            if eq[:2] @ d > min_cos]
+
+
 def midline_points(curve: SectionCurve, x: float = 0.0) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """(front, back) points where a horizontal curve crosses the plane x = const."""
+    """(front, back) points where a section curve crosses the plane x = const."""
     us = points_at(curve, 0, x)
     if len(us) < 2:
         return None, None

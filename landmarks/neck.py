@@ -35,7 +35,7 @@ import numpy as np
 
 from surfacing import ClosedCurve, Plane, SectionCurve
 
-from .body import Body, extreme, midline_points, points_at
+from .body import Body, extreme, hull_edges, midline_points, points_at
 from .params import NeckParams
 from .results import Landmark
 
@@ -59,15 +59,6 @@ def _best_plane(points: np.ndarray) -> Plane:
     return Plane.make(c, n, (1.0, 0.0, 0.0))
 
 
-def _midline_front(curve: SectionCurve, x: float) -> np.ndarray:
-    """Front point of a (possibly tilted) neck curve on the plane x = const."""
-    us = points_at(curve, 0, x)
-    if len(us) >= 2:
-        p = curve.points3d(us)
-        return p[np.argmin(p[:, 1])]
-    return extreme(curve, (0.0, -1.0, 0.0))
-
-
 def _local_max_y(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams) -> np.ndarray | None:
     """The most posterior local maximum of y on the front profile in the window."""
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
@@ -83,8 +74,6 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams
     """Deepest point of the front profile's hollow below the neck: the point of
     the sagittal curve furthest inside the convex hull of the front profile
     within the height window (a chin-to-chest chord bridges the hollow)."""
-    from scipy.spatial import ConvexHull
-
     u = np.arange(4096) / 4096
     pts = sag.points3d(u)
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
@@ -92,13 +81,10 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams
     if sel.sum() < 5:
         return None
     q = pts[sel][:, 1:]  # (y, z)
-    hull = ConvexHull(q)
-    # distance of each point inside the hull's front-facing edges (normals toward -y)
+    # depth of each point inside the hull's front-facing edges (normals toward -y)
     best, depth = None, p.min_recess_mm
-    for a, b, c in hull.equations:
-        if a >= 0:  # edge facing backwards: not the front envelope
-            continue
-        d = -(q @ np.array([a, b]) + c)
+    for nrm, off, _ in hull_edges(q, (-1.0, 0.0), 0.0):
+        d = -(q @ nrm + off)
         k = int(np.argmax(d))
         if d[k] > depth:
             best, depth = pts[sel][k], d[k]
@@ -158,8 +144,10 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     out = {"back_neck": Landmark.at("back_neck", back,
                                     f"back point of the lowest section within {dev:.0%} of the minimum neck girth")}
     # step 4: innermost point of the sagittal profile through the front of the minimum girth
-    f0 = _midline_front(best, float(cen[0]))
-    sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - 250.0, f0[2] + 150.0)
+    f0 = midline_points(best, float(cen[0]))[0]
+    if f0 is None:
+        f0 = extreme(best, (0.0, -1.0, 0.0))
+    sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - p.profile_region_mm[0], f0[2] + p.profile_region_mm[1])
     front = None
     if sag is not None:
         if p.front_recess == "local_max":
@@ -180,7 +168,7 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
         nrm = nrm if nrm[2] >= 0 else -nrm
         origin = (front + side_l0 + side_r0 + back) / 4.0
         fplane = Plane.make(origin, nrm, (1.0, 0.0, 0.0))
-        fsec = body.section(fplane, front[2] - 150.0, back[2] + 150.0).torso
+        fsec = body.section(fplane, front[2] - p.neck_line_region_mm, back[2] + p.neck_line_region_mm).torso
         y_cut = 0.5 * (side_l0[1] + side_r0[1])
         front_pts = fplane.to_world(fsec.points) if fsec is not None else np.zeros((0, 3))
         front_pts = front_pts[front_pts[:, 1] < y_cut]

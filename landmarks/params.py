@@ -52,6 +52,10 @@ class NeckParams:
             neck girth: the window of the sagittal profile whose innermost point
             (deepest inside its convex hull) is the front neck point.
         min_recess_mm: a hollow shallower than this is no front neck point.
+        profile_region_mm: (below, above) the step-2 front point, the part of
+            the scan the sagittal profile is cut from.
+        neck_line_region_mm: margin below the front and above the back neck
+            point of the part of the scan the front half of the neck line is cut from.
         front_recess: "hull": the deepest point inside the profile's convex
             hull; "local_max": the most posterior local maximum of y (the
             literal "innermost point"), the hull where there is none.
@@ -72,6 +76,8 @@ class NeckParams:
     deviation_search_mm: float = 120.0
     front_window_mm: tuple[float, float] = (10.0, 110.0)
     min_recess_mm: float = 1.0
+    profile_region_mm: tuple[float, float] = (250.0, 150.0)
+    neck_line_region_mm: float = 150.0
     front_recess: str = "hull"
     region_radius_factor: float = 2.0
     refine_sections: int = 5
@@ -107,6 +113,12 @@ class ArmscyeParams:
             far medial of the temporary axilla.
         min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored when
             the arm is looked for as a loop of its own.
+        shoulder_region_below_mm: the shoulder sections are cut from the scan
+            above this depth below the temporary axilla...
+        shoulder_reach_mm: ...and their loop is one whose centre lies within
+            this distance front-to-back of the temporary axilla.
+        fallback_axilla_fraction: the waist and bust searches take the axilla
+            level as this fraction of stature when no armpit is found.
         crease_radius_mm: when the arm touches the torso, the armpit is the
             highest point of the coronal outline curving concavely tighter
             than this radius...
@@ -122,6 +134,9 @@ class ArmscyeParams:
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
     min_arm_area_mm2: float = 500.0
+    shoulder_region_below_mm: float = 200.0
+    shoulder_reach_mm: float = 150.0
+    fallback_axilla_fraction: float = 0.75
     armscye_above_mm: float = 60.0
     crease_min_x_mm: float = 60.0
 
@@ -137,11 +152,17 @@ class WaistParams:
         recess: "back_plane": the back waist is the deepest point below the
             plane resting on buttocks and shoulder blades; "minimum": the
             least posterior point of the back centre profile.
+        back_plane_min_cos: hull edges whose outward normal points backward
+            by more than this cosine can be the back plane.
+        min_sections: fewer waist sections crossing the mid-sagittal plane
+            than this and the waist is missing.
     """
 
     range_margin_mm: float = 40.0
     midline_x_mm: float = 0.0
     recess: str = "back_plane"
+    back_plane_min_cos: float = 0.5
+    min_sections: int = 8
 
     def __post_init__(self) -> None:
         if self.recess not in ("back_plane", "minimum"):
@@ -163,12 +184,27 @@ class BustParams:
 
 
 @dataclass(frozen=True)
+class BackParams:
+    """Scapular and back protrusion points (Table 1, 14-15).
+
+    Attributes:
+        region_margin_mm: the back line is cut from the scan between this far
+            below M2 and this far above M1.
+    """
+
+    region_margin_mm: float = 80.0
+
+
+@dataclass(frozen=True)
 class ShapeParams:
     """Body-shape factors and group criteria (Table 2).
 
     Attributes:
         density_kg_l: body density turning scan volume into mass.
         volume_spacing_mm: spacing of the sections that integrate the volume.
+        volume_min_loop_mm: loops shorter than this are left out of the volume.
+        back_length_margin_mm: margin of the sagittal section that measures
+            the centre back length, beyond back neck and back waist.
         bmi_thin, bmi_obese: BMI < thin is "thin", >= obese is "obese" (WHO).
         neck_slope_forward, neck_slope_backward: neck slope <= forward is
             "forward", >= backward is "backward".
@@ -180,6 +216,8 @@ class ShapeParams:
 
     density_kg_l: float = 1.01
     volume_spacing_mm: float = 5.0
+    volume_min_loop_mm: float = 5.0
+    back_length_margin_mm: float = 60.0
     bmi_thin: float = 18.5
     bmi_obese: float = 25.0
     neck_slope_forward: float = 0.70
@@ -199,6 +237,7 @@ class LandmarkParams:
     armscye: ArmscyeParams = field(default_factory=ArmscyeParams)
     waist: WaistParams = field(default_factory=WaistParams)
     bust: BustParams = field(default_factory=BustParams)
+    back: BackParams = field(default_factory=BackParams)
     shape: ShapeParams = field(default_factory=ShapeParams)
 
     def to_dict(self) -> dict:

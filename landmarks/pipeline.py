@@ -119,7 +119,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
             ax_z.append(r.temporary_axilla[2])
             ax_x[side] = float(r.temporary_axilla[0])
     t["armscye"] = time.perf_counter()
-    axilla_z = float(np.mean(ax_z)) if ax_z else 0.75 * scan.stature
+    axilla_z = float(np.mean(ax_z)) if ax_z else params.armscye.fallback_axilla_fraction * scan.stature
     w = find_waist(body, axilla_z, params.waist)
     lm.update(w.landmarks)
     if w.waistline is not None:
@@ -129,7 +129,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         lm[f"bust_{side}"] = find_bust(body, axilla_z, side, params.bust, ax_x[side])
     t["bust"] = time.perf_counter()
     for side in ("left", "right"):
-        lm.update(find_back(body, side, lm))
+        lm.update(find_back(body, side, lm, params.back))
     t["back"] = time.perf_counter()
     factors = shape_factors(body, lm, params.shape, weight_kg)
     t["shape"] = time.perf_counter()

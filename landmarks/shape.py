@@ -28,17 +28,18 @@ from .results import Landmark, ShapeFactors
 def scan_volume_l(body: Body, p: ShapeParams) -> float:
     """Body volume (litres) from the areas of every loop of horizontal sections."""
     s = body.scan
-    sp = SectionParams(spacing_mm=p.volume_spacing_mm, min_loop_length_mm=5.0, min_loop_points=4)
+    sp = SectionParams(spacing_mm=p.volume_spacing_mm, min_loop_length_mm=p.volume_min_loop_mm, min_loop_points=4)
     secs = horizontal_sections(s, 0.5 * p.volume_spacing_mm, s.stature, sp)
     area = sum(lp.area for sec in secs for lp in sec.loops)
     return area * p.volume_spacing_mm / 1e6
 
 
-def centre_back_length(body: Body, back_neck: np.ndarray, back_waist: np.ndarray) -> float | None:
+def centre_back_length(body: Body, back_neck: np.ndarray, back_waist: np.ndarray,
+                       margin_mm: float) -> float | None:
     """Back neck to back waist along the mid-sagittal back surface (mm)."""
     zm = 0.5 * (back_neck[2] + back_waist[2])
     c = body.curve(Plane.vertical((0.0, 0.5 * (back_neck[1] + back_waist[1]) - 60.0, zm), 0.0),
-                   back_waist[2] - 60.0, back_neck[2] + 60.0)
+                   back_waist[2] - margin_mm, back_neck[2] + margin_mm)
     if c is None:
         return None
     cv = c.curve
@@ -79,7 +80,7 @@ def shape_factors(body: Body, lm: dict[str, Landmark], p: ShapeParams,
     neck = None
     if fn is not None and bn is not None and bw is not None:
         ang = np.degrees(np.arctan2(bn[2] - fn[2], bn[1] - fn[1]))
-        cbl = centre_back_length(body, bn, bw)
+        cbl = centre_back_length(body, bn, bw, p.back_length_margin_mm)
         if cbl:
             neck = float(ang / (cbl / 10.0))
     sl = []

@@ -24,7 +24,7 @@ import numpy as np
 
 from surfacing import OpenCurve, SectionCurve
 
-from .body import Body, midline_points, points_at
+from .body import Body, hull_edges, midline_points, points_at
 from .params import WaistParams
 from .results import Landmark
 
@@ -66,33 +66,21 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
     return out, c
 
 
-def _deepest_below_back_plane(prof: OpenCurve) -> np.ndarray | None:
+def _deepest_below_back_plane(prof: OpenCurve, min_cos: float) -> np.ndarray | None:
     """The point of the back profile (y, z) deepest inside the back plane: the
     longest back-facing convex hull edge, resting on buttocks and shoulder
     blades."""
-    from scipy.spatial import ConvexHull
-
     q = prof(np.linspace(0.0, 1.0, 2000))
-    try:
-        hull = ConvexHull(q)
-    except Exception:  # degenerate (straight) profile
+    # the back plane: the longest hull edge facing backwards (+y)
+    edges = hull_edges(q, (1.0, 0.0), min_cos)
+    if not edges:
         return None
-    # the back plane: the longest back-facing hull edge (buttocks to shoulder blades)
-    best_len, plane = 0.0, None
-    for simplex, (a, b, c) in zip(hull.simplices, hull.equations):
-        if a <= 0.5:  # only edges facing backwards (+y)
-            continue
-        ln = float(np.linalg.norm(q[simplex[0]] - q[simplex[1]]))
-        if ln > best_len:
-            best_len, plane = ln, (a, b, c, simplex)
-    if plane is None:
-        return None
-    a, b, c, simplex = plane
+    nrm, off, simplex = max(edges, key=lambda e: float(np.linalg.norm(q[e[2][0]] - q[e[2][1]])))
     z0, z1 = sorted(q[simplex, 1])
     inside = (q[:, 1] > z0) & (q[:, 1] < z1)
     if not inside.any():
         return None
-    d = np.where(inside, -(q @ np.array([a, b]) + c), -np.inf)
+    d = np.where(inside, -(q @ nrm + off), -np.inf)
     k = int(np.argmax(d))
     return q[k] if d[k] > 0 else None
 
@@ -111,11 +99,11 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
             if back is not None:
                 zs.append(z)
                 ys.append(back[1])
-    if len(zs) < 8:
+    if len(zs) < p.min_sections:
         return _missing("too few waist sections cross the mid-sagittal plane")
     prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)
     warn: tuple[str, ...] = ()
-    pt = _deepest_below_back_plane(prof) if p.recess == "back_plane" else None
+    pt = _deepest_below_back_plane(prof, p.back_plane_min_cos) if p.recess == "back_plane" else None
     if pt is not None:
         y_b, z_b = pt
         method = "deepest point of the back centre profile below the back plane"

@@ -211,11 +211,15 @@ def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     return v, f, int((~keep_v).sum()), plane_z
 
 
-def _area_per_point(points: np.ndarray) -> float:
-    """Rough surface area per point of a cloud from its nearest-neighbour spacing."""
+def point_spacing(points: np.ndarray, sample_size: int = 5000) -> float:
+    """Median distance from a point to its nearest neighbour (on a sample)."""
     from scipy.spatial import cKDTree
 
-    sample = points[:: max(1, len(points) // 5000)]
+    sample = points[:: max(1, len(points) // sample_size)]
     dist, _ = cKDTree(points).query(sample, k=2)
-    s = float(np.median(dist[:, 1]))
-    return s * s
+    return float(np.median(dist[:, 1]))
+
+
+def _area_per_point(points: np.ndarray) -> float:
+    """Rough surface area per point of a cloud from its nearest-neighbour spacing."""
+    return point_spacing(points) ** 2

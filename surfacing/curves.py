@@ -123,6 +123,11 @@ class _CurveBase:
     def _grid(self) -> int:
         return max(256, 8 * (len(self._spans) - 1))
 
+    def roots(self, f, within: tuple[float, float] | None = None) -> np.ndarray:
+        """Parameters where a scalar function of the parameter, ``f(u)`` (vectorised),
+        changes sign: sampled finely enough for the knot spacing, refined by brentq."""
+        return self._roots(f, self._grid(), within)
+
     def curvature_extrema(self, kind: str = "max", within: tuple[float, float] | None = None) -> np.ndarray:
         """Parameters of local curvature maxima ("max"), minima ("min") or both."""
         r = self._roots(self._curvature_slope, self._grid(), within)

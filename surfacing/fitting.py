@@ -176,7 +176,8 @@ def smooth_loop(points: np.ndarray, window: int) -> np.ndarray:
 
 
 def resample_closed(points: np.ndarray, m: int, seam: np.ndarray | None = None,
-                    window: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    window: int = 1, smoothed: np.ndarray | None = None
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Resample a closed polyline at m points of uniform arc length.
 
     Args:
@@ -188,6 +189,7 @@ def resample_closed(points: np.ndarray, m: int, seam: np.ndarray | None = None,
             circular moving average of this many points, so that noise does
             not jitter the parameter (the samples still interpolate the raw
             points).
+        smoothed: the loop already smoothed with ``window`` (saves the work).
 
     Returns:
         (samples, fraction of the way along its polyline segment of each
@@ -195,7 +197,7 @@ def resample_closed(points: np.ndarray, m: int, seam: np.ndarray | None = None,
     """
     p = np.asarray(points, dtype=float)
     n = len(p)
-    q = smooth_loop(p, window)
+    q = smooth_loop(p, window) if smoothed is None else smoothed
     qc = np.vstack([q, q[:1]])
     seg = np.linalg.norm(np.diff(qc, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
@@ -318,7 +320,7 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
     m = k * r
     seam = np.asarray(params.seam_direction, dtype=float)
     seam = seam / np.linalg.norm(seam) if np.linalg.norm(seam) > 0 else None
-    samp, frac, u_raw = resample_closed(pts, m, seam, window)
+    samp, frac, u_raw = resample_closed(pts, m, seam, window, sm)
     passes = params.reparameterise if noisy else 0
     c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params,
                              components=2 * params.pilot_smoothing if passes else 2)

@@ -8,7 +8,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .cleaning import CleaningParams, CleaningReport, compact, remove_floor, remove_invalid, remove_stray
+from .cleaning import CleaningParams, CleaningReport, compact, point_spacing, remove_floor, remove_invalid, remove_stray
 from .errors import EmptyScanError
 from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross
 from .loading import RawScan, load_scan
@@ -73,11 +73,7 @@ class Scan:
     @cached_property
     def point_spacing(self) -> float:
         """Median distance between neighbouring points (mm): the scan's resolution."""
-        from scipy.spatial import cKDTree
-
-        sample = self.vertices[:: max(1, len(self.vertices) // 5000)]
-        dist, _ = cKDTree(self.vertices).query(sample, k=2)
-        return float(np.median(dist[:, 1]))
+        return point_spacing(self.vertices)
 
     @cached_property
     def crotch_height(self) -> float:
