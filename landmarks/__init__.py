@@ -13,16 +13,21 @@ from .params import (
     BackParams,
     BustParams,
     LandmarkParams,
+    MeasureParams,
     NeckParams,
     ShapeParams,
     StackParams,
     WaistParams,
     parse_assignments,
 )
+from .measure import MeasurementSet, measure
+from .measurements import CATALOGUE, ISO_TOLERANCE_MM, MEASUREMENT_SCHEMA, Measurement, MeasurementDef
 from .pipeline import LandmarkResult, find_landmarks
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
 
 __all__ = [
+    "CATALOGUE", "ISO_TOLERANCE_MM", "MEASUREMENT_SCHEMA", "MeasureParams", "Measurement", "MeasurementDef",
+    "MeasurementSet", "measure",
     "ArmscyeParams", "BackParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
     "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",

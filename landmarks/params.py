@@ -229,6 +229,38 @@ class ShapeParams:
 
 
 @dataclass(frozen=True)
+class MeasureParams:
+    """Measurements taken from the landmarks and the fitted curves.
+
+    Attributes:
+        high_bust_below_axilla_mm: the high bust (chest) girth is taken on the
+            horizontal section this far below the mean axilla height.
+        underbust_search_mm: (from, to) depth below the bust point where the
+            underbust (inframammary) fold is sought on the vertical profile
+            through the bust point.
+        underbust_min_recess_mm: a hollow under the breast shallower than this
+            is no fold; the underbust is then taken ``underbust_fallback_mm``
+            below the bust point, with a warning.
+        underbust_fallback_mm: see ``underbust_min_recess_mm``.
+        hip_margin_mm: the hip (fullest girth below the waist) is sought from
+            this far above the crotch to this far below the waist; a maximum
+            within this margin of the crotch end is reported with a warning.
+        arc_margin_mm: surface lengths are measured on sections of the scan cut
+            this far below and above their end points.
+        arc_max_gap_mm: an end point further than this from its section curve
+            makes the surface length missing.
+    """
+
+    high_bust_below_axilla_mm: float = 15.0
+    underbust_search_mm: tuple[float, float] = (20.0, 180.0)
+    underbust_min_recess_mm: float = 1.0
+    underbust_fallback_mm: float = 70.0
+    hip_margin_mm: float = 20.0
+    arc_margin_mm: float = 80.0
+    arc_max_gap_mm: float = 15.0
+
+
+@dataclass(frozen=True)
 class LandmarkParams:
     """All parameters of the landmark method."""
 
@@ -239,6 +271,7 @@ class LandmarkParams:
     bust: BustParams = field(default_factory=BustParams)
     back: BackParams = field(default_factory=BackParams)
     shape: ShapeParams = field(default_factory=ShapeParams)
+    measure: MeasureParams = field(default_factory=MeasureParams)
 
     def to_dict(self) -> dict:
         """Nested plain dict (tuples as lists)."""

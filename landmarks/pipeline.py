@@ -33,6 +33,7 @@ class LandmarkResult:
     curves: dict[str, SectionCurve] = field(default_factory=dict)
     params: LandmarkParams = field(default_factory=LandmarkParams)
     timings: dict[str, float] = field(default_factory=dict)
+    body: Body | None = None
 
     def position(self, lid: str, frame: str = "canonical") -> np.ndarray | None:
         """A landmark's position, canonical mm or in the scan's own frame."""
@@ -153,4 +154,4 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}
     keys = list(t)
     timings = {k: t[k] - t[keys[i - 1]] for i, k in enumerate(keys) if i}
-    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings)
+    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings, body)

@@ -17,6 +17,16 @@ def _add_scan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--facing", help="scan axis the subject faces, e.g. -y (default: detected)")
 
 
+def _add_landmark_options(p: argparse.ArgumentParser) -> None:
+    _add_scan_options(p)
+    p.add_argument("--config", help="TOML file overriding method parameters ([neck] tilt_max_deg = 25 ...)")
+    p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
+                   help="override one method parameter, e.g. --set bust.contour_angle_deg=30")
+    p.add_argument("--profile", default="none",
+                   help="group corrections: none, study, or a TOML profile file (default %(default)s)")
+    p.add_argument("--weight", type=float, help="body weight in kg for the BMI (default: from scan volume)")
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="scanblock",
@@ -38,15 +48,17 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("landmarks", help="the 15 upper-body landmarks, shape groups and corrections",
                        description="Find the study's 15 upper-body landmarks (left and right) on a scan.")
-    _add_scan_options(p)
+    _add_landmark_options(p)
     p.add_argument("--json", help="write the landmark JSON here (default: print it)")
     p.add_argument("--csv", help="write one CSV row per landmark here")
-    p.add_argument("--config", help="TOML file overriding method parameters ([neck] tilt_max_deg = 25 ...)")
-    p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
-                   help="override one method parameter, e.g. --set bust.contour_angle_deg=30")
-    p.add_argument("--profile", default="none",
-                   help="group corrections: none, study, or a TOML profile file (default %(default)s)")
-    p.add_argument("--weight", type=float, help="body weight in kg for the BMI (default: from scan volume)")
+
+    p = sub.add_parser("measure", help="body measurements for pattern making and sizing surveys",
+                       description="Take the bodice measurements and the study's heights from a scan's landmarks.")
+    _add_landmark_options(p)
+    p.add_argument("--json", help="write the measurement JSON here (landmarks included); default: print it")
+    p.add_argument("--csv", help="write one CSV row per measurement here")
+    p.add_argument("--seamly2d", metavar="SMIS", help="write a Seamly2D individual measurement file (.smis/.vit)")
+    p.add_argument("--freesewing", metavar="JSON", help="write a FreeSewing measurement set (JSON, mm)")
 
     sub.add_parser("defaults", help="print the default landmark parameters as a TOML file for --config")
 
@@ -93,6 +105,32 @@ def _cmd_landmarks(args) -> int:
     return 0
 
 
+def _cmd_measure(args) -> int:
+    import json
+
+    from landmarks.measurement_files import to_freesewing, to_seamly2d
+
+    from .output import write_json, write_text
+    from .pipeline import run_measure
+
+    res, ms = run_measure(args.scan, units=args.units, up=args.up, facing=args.facing, config=args.config,
+                          overrides=args.set, profile=args.profile, weight_kg=args.weight)
+    data = ms.to_dict()
+    data["landmarks"] = res.to_dict()
+    outputs = [(args.json, lambda f: write_json(f, data)), (args.csv, lambda f: write_text(f, ms.to_csv())),
+               (args.seamly2d, lambda f: write_text(f, to_seamly2d(ms))),
+               (args.freesewing, lambda f: write_json(f, to_freesewing(ms)))]
+    if not any(f for f, _ in outputs):
+        print(json.dumps(data, indent=1))
+        return 0
+    for f, write in outputs:
+        if f:
+            write(f)
+    n = sum(m.found for m in ms.measurements.values())
+    print(f"{res.scan.source}: {n} of {len(ms.measurements)} measurements taken")
+    return 0
+
+
 def _cmd_info(args) -> int:
     import json
 
@@ -118,6 +156,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_sections(args)
         if args.command == "landmarks":
             return _cmd_landmarks(args)
+        if args.command == "measure":
+            return _cmd_measure(args)
         if args.command == "defaults":
             from landmarks import LandmarkParams
 

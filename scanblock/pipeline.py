@@ -92,6 +92,22 @@ def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | N
     return find_landmarks(scan, params, prof, weight_kg)
 
 
+def run_measure(path: str | os.PathLike, **kwargs):
+    """Load a scan, find its landmarks and take its measurements.
+
+    Args:
+        path: the scan file.
+        **kwargs: as for :func:`run_landmarks`.
+
+    Returns:
+        (LandmarkResult, MeasurementSet)
+    """
+    from landmarks import measure
+
+    res = run_landmarks(path, **kwargs)
+    return res, measure(res)
+
+
 def sections_csv(result: SectionsResult) -> str:
     """One row per torso section: height, girth, tape girth, bridged flag."""
     rows = ["height_mm,girth_mm,tape_girth_mm,bridged,noise_mm"]

@@ -1,0 +1,186 @@
+"""Measurements from the landmarks and the fitted curves of one scan.
+
+Every measurement is a small function below, registered in the catalogue of
+:mod:`.measurements` with its ISO 20685-1 type and its Seamly2D and FreeSewing
+names; its docstring is its definition.  Heights are from the floor (z = 0)
+in the canonical frame; the study's own convention (Table 4: neck, shoulder,
+axilla and bust heights above the waist level) is given by the
+``*_above_waist`` measurements.  Girths taken as a tape takes them are the
+perimeter of the convex hull of the section; surface lengths are measured on
+plane sections (:mod:`.paths`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from surfacing import Plane, SectionCurve
+
+from .measurements import CATALOGUE, FUNCTIONS, MEASUREMENT_SCHEMA, Measurement, Missing
+from .params import MeasureParams
+from .paths import arc_between, surface_arc
+from .pipeline import LandmarkResult
+from .shape import centre_back_length
+
+# Importing the definitions registers them; they live in their own module.
+from . import measure_defs  # noqa: F401,E402  (registration side effect)
+
+
+@dataclass
+class Context:
+    """What a measurement function sees: the landmarks, the sections, the
+    parameters, and a cache of sections shared between measurements."""
+
+    result: LandmarkResult
+    params: MeasureParams
+    cache: dict = field(default_factory=dict)
+
+    @property
+    def body(self):
+        return self.result.body
+
+    def p(self, lid: str) -> np.ndarray:
+        """A found landmark's canonical position (raises :class:`Missing`)."""
+        lm = self.result.landmarks.get(lid)
+        if lm is None or not lm.found:
+            raise Missing(f"landmark {lid} is missing")
+        return np.asarray(lm.position, dtype=float)
+
+    def z(self, base: str) -> tuple[float, dict]:
+        """Height of a landmark, or the mean of its _left/_right points."""
+        if base in self.result.landmarks:
+            return float(self.p(base)[2]), {}
+        sides = {}
+        for s in ("left", "right"):
+            lm = self.result.landmarks.get(f"{base}_{s}")
+            if lm is not None and lm.found:
+                sides[s] = float(lm.position[2])
+        if not sides:
+            raise Missing(f"landmarks {base}_left and {base}_right are missing")
+        return float(np.mean(list(sides.values()))), sides
+
+    def horizontal(self, z: float) -> SectionCurve:
+        """The fitted torso curve of the horizontal section at height ``z``: the
+        exact plane through the centre of the nearest stack section's torso
+        (the stack labels the torso loop, tracked from plane to plane)."""
+        key = ("h", round(z, 3))
+        if key not in self.cache:
+            body = self.body
+            near = body.torso(body.index(z)) if len(body.heights) else None
+            c = None
+            if near is not None and abs(body.heights[body.index(z)] - z) <= body.section_params.spacing_mm:
+                cx, cy = near.curve.centroid
+                m = self.params.arc_margin_mm
+                c = body.curve(Plane.make((cx, cy, z), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0)), z - m, z + m)
+            self.cache[key] = c
+        c = self.cache[key]
+        if c is None:
+            raise Missing(f"no torso section at height {z:.0f} mm")
+        return c
+
+    def arc(self, a, b, contains, side, taut: bool, extra=None) -> float:
+        """Surface (or taut) length between two points (see :func:`.paths.surface_arc`)."""
+        p = self.params
+        arc = surface_arc(self.body, a, b, contains, side, p.arc_margin_mm, p.arc_max_gap_mm, extra)
+        if arc is None:
+            raise Missing("the section plane through the end points misses the scan")
+        return arc.taut_length if taut else arc.length
+
+    def bilateral(self, fn) -> tuple[float, dict]:
+        """Mean of ``fn(side)`` over the sides where it can be taken."""
+        sides, why = {}, []
+        for s in ("left", "right"):
+            try:
+                sides[s] = float(fn(s))
+            except Missing as exc:
+                why.append(f"{s}: {exc}")
+        if not sides:
+            raise Missing("; ".join(why))
+        return float(np.mean(list(sides.values()))), sides
+
+
+@dataclass(frozen=True)
+class MeasurementSet:
+    """All measurements of one scan."""
+
+    source: str
+    measurements: dict[str, Measurement]
+    stature_mm: float
+    groups: dict = field(default_factory=dict)
+    shape: dict = field(default_factory=dict)
+
+    def value(self, mid: str) -> float | None:
+        """A measurement's value (None if missing or unknown)."""
+        m = self.measurements.get(mid)
+        return None if m is None else m.value
+
+    def to_dict(self) -> dict:
+        """The documented JSON form (schema ``scanblock.measurements/0.1``)."""
+        return {
+            "schema": MEASUREMENT_SCHEMA,
+            "source": self.source,
+            "units": "mm",
+            "stature_mm": self.stature_mm,
+            "groups": dict(self.groups),
+            "shape": dict(self.shape),
+            "measurements": {k: m.to_dict() for k, m in self.measurements.items()},
+            "definitions": {k: {"definition": CATALOGUE[k].definition, "seamly2d": CATALOGUE[k].seamly2d,
+                                "freesewing": CATALOGUE[k].freesewing} for k in self.measurements},
+        }
+
+    def to_csv(self) -> str:
+        """One row per measurement: id, value, unit, kind, ISO tolerance, left, right, found."""
+        rows = ["id,value,unit,kind,tolerance_mm,left,right,found"]
+        for k, m in self.measurements.items():
+            d = CATALOGUE[k]
+            v = "" if m.value is None else f"{m.value:.2f}"
+            tol = "" if d.tolerance_mm is None else f"{d.tolerance_mm:g}"
+            lr = [f"{m.sides[s]:.2f}" if s in m.sides else "" for s in ("left", "right")]
+            rows.append(f"{k},{v},{d.unit},{d.kind},{tol},{lr[0]},{lr[1]},{int(m.found)}")
+        return "\n".join(rows) + "\n"
+
+    def flat(self) -> dict[str, float | None]:
+        """``{id: value}`` for every measurement (for tables of many scans)."""
+        return {k: m.value for k, m in self.measurements.items()}
+
+
+def measure(result: LandmarkResult, params: MeasureParams | None = None,
+            only: tuple[str, ...] | None = None) -> MeasurementSet:
+    """Take every catalogue measurement of a scan from its landmarks.
+
+    Args:
+        result: :func:`landmarks.find_landmarks` output (it carries the sections).
+        params: measurement parameters (default: those of the landmark run).
+        only: measurement IDs to take (default: all).
+
+    Returns:
+        Every requested measurement, taken or missing with the reason.
+    """
+    if result.body is None:
+        raise ValueError("the landmark result carries no sections (body)")
+    ctx = Context(result, params or result.params.measure)
+    out: dict[str, Measurement] = {}
+    for mid in (only or tuple(CATALOGUE)):
+        fn = FUNCTIONS[mid]
+        try:
+            value, method, uses, sides, warn = _normalise(fn(ctx))
+            out[mid] = Measurement(mid, value, method, uses, sides, warn)
+        except Missing as exc:
+            out[mid] = Measurement(mid, None, missing_reason=str(exc))
+        except (ValueError, np.linalg.LinAlgError) as exc:  # a degenerate section
+            out[mid] = Measurement(mid, None, missing_reason=f"could not be taken ({exc})")
+    f = result.factors
+    return MeasurementSet(result.scan.source, out, result.scan.stature, dict(f.groups), f.to_dict())
+
+
+def _normalise(r) -> tuple:
+    """(value, method, landmarks, sides, warnings) from a function's return."""
+    value, method, uses = r[0], r[1], tuple(r[2])
+    sides = r[3] if len(r) > 3 else {}
+    warn = tuple(r[4]) if len(r) > 4 else ()
+    return float(value), method, uses, dict(sides), warn
+
+
+__all__ = ["Context", "MeasurementSet", "measure", "arc_between", "centre_back_length"]

@@ -1,0 +1,50 @@
+"""The FreeSewing measurement set drafts the @freesewing/bella bodice block
+(Node, tests/node), and the draft has the measured sizes."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from landmarks import find_landmarks, measure
+from landmarks.measurement_files import to_freesewing
+from surfacing import prepare_scan
+
+NODE_DIR = Path(__file__).parent / "node"
+
+
+def _draft(tmp_path, fs: dict) -> dict:
+    if shutil.which("node") is None or not (NODE_DIR / "node_modules" / "@freesewing" / "bella").is_dir():
+        pytest.fail("Node and tests/node/node_modules are needed: run `npm ci --prefix tests/node` (.ci/run does)")
+    f = tmp_path / "set.json"
+    f.write_text(json.dumps(fs))
+    p = subprocess.run(["node", str(NODE_DIR / "draft_bella.mjs"), str(f), str(tmp_path / "bella.svg")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
+
+
+@pytest.mark.parametrize("name", ["female_thin", "female_high_bmi"])
+def test_bella_drafts_from_the_measurement_set(tmp_path, sample_paths, name):
+    path = next(p for p in sample_paths if p.stem == name)
+    ms = measure(find_landmarks(prepare_scan(path)))
+    fs = to_freesewing(ms)
+    m = fs["measurements"]
+    out = _draft(tmp_path, fs)
+    assert out["errors"] == []
+    assert (tmp_path / "bella.svg").stat().st_size > 5000
+    opt = out["options"]
+    back, front = out["parts"]["bella.back"]["points"], out["parts"]["bella.frontSideDart"]["points"]
+    # the draft is made of our measurements, in mm: each check is one of Bella's construction rules
+    assert back["cbWaist"][1] - back["hps"][1] == pytest.approx(ms.value("side_neck_to_waist_back"), abs=0.1)
+    assert back["shoulder"][0] == pytest.approx(
+        ms.value("shoulder_to_shoulder") * (1 + opt["shoulderToShoulderEase"]) / 2, abs=0.1)
+    assert front["bust"][0] == pytest.approx(ms.value("bust_span") / 2 * (1 + opt["bustSpanEase"]), abs=0.1)
+    assert front["bust"][1] - front["hps"][1] == pytest.approx(ms.value("side_neck_to_bust"), abs=0.1)
+    assert front["cfHem"][1] - front["hps"][1] == pytest.approx(ms.value("side_neck_to_waist_front"), abs=0.5)
+    # the block goes round the body: half the bust line of back + front is within
+    # 12 % of half the chest with Bella's ease
+    half = back["bustSide"][0] + front["bustSide"][0] - front["cfBust"][0]
+    assert half == pytest.approx(m["chest"] / 2 * (1 + opt["chestEase"]), rel=0.12)
