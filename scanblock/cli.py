@@ -60,6 +60,21 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seamly2d", metavar="SMIS", help="write a Seamly2D individual measurement file (.smis/.vit)")
     p.add_argument("--freesewing", metavar="JSON", help="write a FreeSewing measurement set (JSON, mm)")
 
+    p = sub.add_parser("validate", help="compare measurements with reference data (study Tables 5-10, ISO 20685-1)",
+                       description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
+                                   "95 % CI and whether it lies inside the ISO 20685-1 maximum allowable error.")
+    p.add_argument("measured", help="CSV of measured values, one row per subject")
+    p.add_argument("reference", help="CSV of reference values, same subject IDs and column names")
+    p.add_argument("--by", help="group column (in either file)")
+    p.add_argument("--id", dest="id_column", help="subject ID column (default: the first column)")
+    p.add_argument("--units", choices=["mm", "cm", "m", "in"], default="mm", help="units of both files")
+    p.add_argument("--tolerance", action="append", default=[], metavar="COLUMN=VALUE",
+                   help="maximum allowable error of a column, in the files' units (default: its ISO type, "
+                        "else --default-tolerance)")
+    p.add_argument("--default-tolerance", type=float, default=4.0, help="mm, for unknown columns (default 4)")
+    p.add_argument("--out", help="folder for validation.md/.csv/.html and Bland-Altman PNGs (default: print)")
+    p.add_argument("--no-plots", action="store_true", help="skip the Bland-Altman plots")
+
     sub.add_parser("defaults", help="print the default landmark parameters as a TOML file for --config")
 
     p = sub.add_parser("info", help="units, frame and cleaning report of a scan")
@@ -131,6 +146,28 @@ def _cmd_measure(args) -> int:
     return 0
 
 
+def _cmd_validate(args) -> int:
+    from surfacing import ParameterError
+
+    from .validation import run_validate
+
+    tol = {}
+    for t in args.tolerance:
+        k, sep, v = t.partition("=")
+        try:
+            tol[k.strip()] = float(v)
+        except ValueError:
+            raise ParameterError(f"--tolerance takes COLUMN=VALUE, got {t!r}") from None
+        if not sep:
+            raise ParameterError(f"--tolerance takes COLUMN=VALUE, got {t!r}")
+    md, files = run_validate(args.measured, args.reference, args.out, args.by, args.id_column, args.units,
+                             args.default_tolerance, tol, plots=not args.no_plots)
+    print(md, end="")
+    for f in files:
+        print(f"wrote {f}")
+    return 0
+
+
 def _cmd_info(args) -> int:
     import json
 
@@ -158,6 +195,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_landmarks(args)
         if args.command == "measure":
             return _cmd_measure(args)
+        if args.command == "validate":
+            return _cmd_validate(args)
         if args.command == "defaults":
             from landmarks import LandmarkParams
 
