@@ -60,6 +60,21 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seamly2d", metavar="SMIS", help="write a Seamly2D individual measurement file (.smis/.vit)")
     p.add_argument("--freesewing", metavar="JSON", help="write a FreeSewing measurement set (JSON, mm)")
 
+    p = sub.add_parser("batch", help="landmarks and measurements of many scans, in parallel, resumable",
+                       description="Process scan files, folders and glob patterns; finished scans are skipped "
+                                   "on a rerun; errors are listed in OUT/summary.json. Exit status 1 if any scan failed.")
+    p.add_argument("inputs", nargs="+", help="scan files, folders or glob patterns")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask distributed scheduler, e.g. tcp://host:8786")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--units", choices=["mm", "cm", "m", "in"], help="units of every scan (default: detected)")
+    p.add_argument("--up", help="up axis of every scan (default: detected)")
+    p.add_argument("--facing", help="facing axis of every scan (default: detected)")
+    p.add_argument("--config", help="TOML file overriding method parameters")
+    p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE", help="override one parameter")
+    p.add_argument("--profile", default="none", help="group corrections: none, study, or a TOML file")
+
     p = sub.add_parser("validate", help="compare measurements with reference data (study Tables 5-10, ISO 20685-1)",
                        description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
                                    "95 % CI and whether it lies inside the ISO 20685-1 maximum allowable error.")
@@ -146,6 +161,31 @@ def _cmd_measure(args) -> int:
     return 0
 
 
+def _cmd_batch(args) -> int:
+    from .batch import BatchOptions, run_batch
+
+    opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile)
+    _check_options(opts)
+    s = run_batch(args.inputs, args.out, args.workers, args.scheduler, opts, progress=not args.no_progress)
+    c = s.to_dict()["counts"]
+    print(f"{len(s.scans)} inputs: {c['ok']} done, {c['skipped']} already done, {c['error']} failed "
+          f"in {s.seconds:.1f} s; wrote {args.out}/measurements.csv and {args.out}/summary.json")
+    for f in s.failed:
+        err = f["error"]
+        print(f"failed: {err}" if err.startswith(f["source"]) else f"failed: {f['source']}: {err}")
+    return 1 if s.failed else 0
+
+
+def _check_options(opts) -> None:
+    """Reject bad parameters before any scan is processed (one line, exit 2)."""
+    from landmarks import LandmarkParams, load_profile, parse_assignments
+
+    params = LandmarkParams.from_toml(opts.config) if opts.config else LandmarkParams()
+    if opts.overrides:
+        params.with_overrides(parse_assignments(list(opts.overrides)))
+    load_profile(opts.profile)
+
+
 def _cmd_validate(args) -> int:
     from surfacing import ParameterError
 
@@ -197,6 +237,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_measure(args)
         if args.command == "validate":
             return _cmd_validate(args)
+        if args.command == "batch":
+            return _cmd_batch(args)
         if args.command == "defaults":
             from landmarks import LandmarkParams
 

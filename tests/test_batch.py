@@ -1,0 +1,104 @@
+"""Batch processing: errors listed not fatal, resumable, parallel and Dask runs
+equal to the serial run."""
+
+import csv
+import json
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from scanblock.batch import BatchOptions, run_batch
+
+
+@pytest.fixture(scope="module")
+def scans(tmp_path_factory, sample_paths):
+    d = tmp_path_factory.mktemp("scans")
+    for p in sample_paths:
+        shutil.copy(p, d / p.name)
+    (d / "broken.ply").write_text("not a scan\n")
+    return d
+
+
+@pytest.fixture(scope="module")
+def serial(scans, tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    s = run_batch([str(scans), str(scans / "missing.obj")], out, workers=1, progress=False)
+    return out, s
+
+
+def _rows(out):
+    with open(out / "measurements.csv", newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_bad_scans_are_listed_and_the_rest_is_done(serial, sample_paths):
+    out, s = serial
+    errors = {f["source"].rsplit("/", 1)[-1]: f["error"] for f in s.failed}
+    assert set(errors) == {"broken.ply", "missing.obj"}
+    assert "no such file" in errors["missing.obj"]
+    rows = _rows(out)
+    assert [r["status"] for r in rows].count("ok") == len(sample_paths)
+    assert {r["name"] for r in rows if r["status"] == "error"} == {"broken"}
+    for p in sample_paths:
+        m = json.loads((out / p.stem / "measurements.json").read_text())
+        row = next(r for r in rows if r["name"] == p.stem)
+        assert float(row["bust_girth"]) == pytest.approx(m["measurements"]["bust_girth"]["value"], abs=1e-3)
+        assert row["group_bmi"] == m["groups"]["bmi"]
+        assert (out / p.stem / f"{p.stem}.smis").read_text().startswith("<?xml")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["counts"] == {"ok": 3, "skipped": 0, "error": 2}
+
+
+def test_rerun_skips_finished_scans(serial, scans):
+    out, _ = serial
+    before = (out / "measurements.csv").read_text()
+    stamp = (out / "female_thin" / "measurements.json").stat().st_mtime_ns
+    s = run_batch([str(scans)], out, workers=1, progress=False)
+    assert sum(x["status"] == "skipped" for x in s.scans) == 3
+    assert (out / "female_thin" / "measurements.json").stat().st_mtime_ns == stamp
+    after = _rows(out)
+    assert [r for r in after if r["status"] != "error"] == [
+        {**r, "status": "skipped"} for r in csv.DictReader(before.splitlines()) if r["status"] == "ok"]
+
+
+def _same(out_a, out_b):
+    # "skipped" (done by an earlier run) and "ok" are the same result
+    a = [{**r, "status": r["status"].replace("skipped", "ok")} for r in _rows(out_a)]
+    b = [{**r, "status": r["status"].replace("skipped", "ok")} for r in _rows(out_b)]
+    assert a == b and len(a) == 4
+
+
+def test_two_local_workers_equal_the_serial_run(serial, scans, tmp_path):
+    s = run_batch([str(scans), str(scans / "missing.obj")], tmp_path, workers=2, progress=False)
+    assert len(s.failed) == 2
+    _same(serial[0], tmp_path)
+
+
+def test_dask_cluster_equals_the_serial_run(serial, scans, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        s = run_batch([str(scans), str(scans / "missing.obj")], tmp_path, scheduler=cl.scheduler_address,
+                      progress=False)
+    assert s.scheduler == cl.scheduler_address and len(s.failed) == 2
+    _same(serial[0], tmp_path)
+
+
+def test_cli_batch_rejects_bad_parameters_before_any_work(scans, tmp_path):
+    out = tmp_path / "o"
+    p = subprocess.run([sys.executable, "-m", "scanblock.cli", "batch", str(scans), "--out", str(out),
+                        "--set", "neck.nonsense=3"], capture_output=True, text=True)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "nonsense" in p.stderr
+    assert not out.exists()
+    p = subprocess.run([sys.executable, "-m", "scanblock.cli", "batch", str(scans / "*.ply"), "--out", str(out),
+                        "--workers", "1", "--no-progress"], capture_output=True, text=True)
+    assert p.returncode == 1 and "failed: " in p.stdout and "broken.ply" in p.stdout
+    assert len(_rows(out)) == 4
+
+
+def test_options_reach_the_workers(scans, tmp_path):
+    s = run_batch([str(scans / "female_thin.ply")], tmp_path, workers=1, progress=False,
+                  options=BatchOptions(profile="study"))
+    lm = json.loads((tmp_path / "female_thin" / "landmarks.json").read_text())
+    assert lm["profile"] == "study" and s.scans[0]["status"] == "ok"
