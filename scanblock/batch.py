@@ -58,8 +58,9 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
 
         from .pipeline import run_measure
 
-        res, ms = run_measure(path, units=options.units, up=options.up, facing=options.facing,
-                              config=options.config, overrides=list(options.overrides), profile=options.profile)
+        with _one_thread():  # one scan, one core: parallelism is across scans
+            res, ms = run_measure(path, units=options.units, up=options.up, facing=options.facing,
+                                  config=options.config, overrides=list(options.overrides), profile=options.profile)
         return {"source": str(path), "status": "ok", "error": "", "seconds": time.perf_counter() - t0,
                 "landmarks": res.to_dict(), "measurements": ms.to_dict(), "measurements_csv": ms.to_csv(),
                 "seamly2d": to_seamly2d(ms), "freesewing": to_freesewing(ms)}
@@ -174,14 +175,16 @@ def _progress(done: int, total: int, failed: int, t0: float, enabled: bool) -> N
     print(("\r" if sys.stderr.isatty() else "") + line, end=end, file=sys.stderr, flush=True)
 
 
-def _limit_threads() -> None:
-    """Worker initialiser: one BLAS thread per worker process."""
+def _one_thread():
+    """A context limiting BLAS/OpenMP to one thread (a no-op without threadpoolctl)."""
     try:
         from threadpoolctl import threadpool_limits
 
-        threadpool_limits(1)
+        return threadpool_limits(1)
     except ImportError:  # pragma: no cover
-        pass
+        import contextlib
+
+        return contextlib.nullcontext()
 
 
 def _results(todo: list[tuple[str, Path]], options: BatchOptions, workers: int, scheduler):
@@ -212,8 +215,9 @@ def _results(todo: list[tuple[str, Path]], options: BatchOptions, workers: int, 
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed as done_first
 
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                             initializer=_limit_threads) as pool:
+    # fork where the platform has it: workers start at once with everything imported
+    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() and sys.platform == "linux" else "spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         futs = {pool.submit(process_scan, str(p), options): name for name, p in todo}
         for fut in done_first(futs):
             yield futs[fut], fut.result()
