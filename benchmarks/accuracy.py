@@ -26,9 +26,8 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
-
 from landmarks import LANDMARK_IDS, find_landmarks
+from landmarks.validate import compare
 from surfacing import ScanError, prepare_scan
 
 TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
@@ -87,20 +86,14 @@ def height_table(rows: list[dict], lid: str, factor: str | None) -> list[str]:
         g = "all" if factor is None else r["groups"].get(factor, "?")
         groups[g].append((r["truth_z"][lid], r["alg"][lid][2]))
     for g, pairs in sorted(groups.items()):
+        if len(pairs) < 2:
+            continue
         a = np.array([p[0] for p in pairs])
         b = np.array([p[1] for p in pairs])
-        d = b - a
-        n = len(d)
-        sd = float(d.std(ddof=1)) if n > 1 else float("nan")
-        if n > 1 and sd > 0:
-            p = float(stats.ttest_rel(b, a).pvalue)
-            half = float(stats.t.ppf(0.975, n - 1) * sd / np.sqrt(n))
-        else:
-            p, half = float("nan"), float("nan")
-        lo, hi = d.mean() - half, d.mean() + half
-        ok = "yes" if (n > 1 and -TOLERANCE_MM <= lo and hi <= TOLERANCE_MM) else "no"
-        out.append(f"| {lid} | {factor or '-'} | {g} | {n} | {a.mean():.1f} | {b.mean():.1f} | {d.mean():+.1f} | "
-                   f"{sd:.1f} | {p:.3f} | [{lo:+.1f}, {hi:+.1f}] | {ok} |")
+        r = compare(a, b, TOLERANCE_MM, lid, g)  # the same statistics as `scanblock validate`
+        out.append(f"| {lid} | {factor or '-'} | {g} | {r.n} | {r.mean_reference:.1f} | {r.mean_measured:.1f} | "
+                   f"{r.mean_difference:+.1f} | {r.sd_difference:.1f} | {r.p_value:.3f} | "
+                   f"[{r.ci_low:+.1f}, {r.ci_high:+.1f}] | {'yes' if r.inside else 'no'} |")
     return out
 
 

@@ -48,6 +48,13 @@ class Context:
             raise Missing(f"landmark {lid} is missing")
         return np.asarray(lm.position, dtype=float)
 
+    def curve(self, name: str, what: str) -> SectionCurve:
+        """A curve of the landmark run (raises :class:`Missing` naming ``what``)."""
+        c = self.result.curves.get(name)
+        if c is None:
+            raise Missing(f"no {what}")
+        return c
+
     def z(self, base: str) -> tuple[float, dict]:
         """Height of a landmark, or the mean of its _left/_right points."""
         if base in self.result.landmarks:

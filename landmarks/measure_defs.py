@@ -70,9 +70,7 @@ for _mid, _base, _what in (
 def neck_base_girth(ctx):
     """Neck base girth: circumference of the neck at its base, along the neck-base
     line through the back neck, side neck and front neck points."""
-    c = ctx.result.curves.get("neck_line")
-    if c is None:
-        raise Missing("no neck-base line")
+    c = ctx.curve("neck_line", "neck-base line")
     return c.girth, "length of the neck-base line", ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
 
 
@@ -80,9 +78,7 @@ def neck_base_girth(ctx):
 def neck_girth(ctx):
     """Neck girth: the minimum circumference of the neck, on the section through
     the neck tilted to make it smallest (the study's minimum neck girth)."""
-    c = ctx.result.curves.get("neck_min_girth")
-    if c is None:
-        raise Missing("no minimum neck section")
+    c = ctx.curve("neck_min_girth", "minimum neck section")
     return c.girth, "length of the minimum-girth neck section", ()
 
 
@@ -157,9 +153,7 @@ def underbust_girth(ctx):
 def waist_girth(ctx):
     """Waist girth: circumference of the torso along the waistline, the
     horizontal section through the back, side and front waist points."""
-    c = ctx.result.curves.get("waistline")
-    if c is None:
-        raise Missing("no waistline")
+    c = ctx.curve("waistline", "waistline")
     return c.girth, "length of the waistline", ("back_waist", "front_waist", "side_waist_left", "side_waist_right")
 
 
@@ -167,9 +161,7 @@ def waist_girth(ctx):
 def waist_back(ctx):
     """Back waist arc: the back part of the waist girth, from side waist point to
     side waist point across the back, along the waistline."""
-    c = ctx.result.curves.get("waistline")
-    if c is None:
-        raise Missing("no waistline")
+    c = ctx.curve("waistline", "waistline")
     arc = arc_between(c, ctx.p("side_waist_left"), ctx.p("side_waist_right"), BACK)
     return arc.length, "waistline between the side waist points, over the back", \
         ("side_waist_left", "side_waist_right")
@@ -206,10 +198,7 @@ def armscye_girth(ctx):
     """Armscye girth: circumference of the armhole, along the armscye curve
     through the shoulder point and the axilla."""
     def side(s):
-        c = ctx.result.curves.get(f"armscye_{s}")
-        if c is None:
-            raise Missing(f"no armscye curve on the {s}")
-        return c.girth
+        return ctx.curve(f"armscye_{s}", f"armscye curve on the {s}").girth
     v, sides = ctx.bilateral(side)
     return v, "length of the armscye curve (mean of both sides)", ("shoulder_left", "shoulder_right",
                                                                     "axilla_left", "axilla_right"), sides

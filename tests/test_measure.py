@@ -12,7 +12,7 @@ from scipy.spatial import ConvexHull
 
 from landmarks import CATALOGUE, ISO_TOLERANCE_MM, find_landmarks, measure
 from landmarks.measurement_files import to_freesewing, to_seamly2d
-from landmarks.paths import Arc, arc_between
+from landmarks.paths import arc_between
 from surfacing import ClosedCurve, Plane, SectionCurve, prepare_scan
 
 
