@@ -168,21 +168,38 @@ def waist_back(ctx):
 
 
 def _hip(ctx) -> tuple[float, float, tuple[str, ...]]:
-    """(height, tape girth, warnings) of the fullest horizontal section below the waist."""
+    """(height, tape girth, warnings) of the fullest horizontal section below the
+    waist: located on the raw stack loops (hull perimeters), then decided on the
+    fitted curves of the sections around it."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    if "hip" in ctx.cache:
+        return ctx.cache["hip"]
     body, p = ctx.body, ctx.params
     w = float(ctx.p("back_waist")[2])
     lo, hi = body.scan.crotch_height + p.hip_margin_mm, w - p.hip_margin_mm
-    best = None
+    raw = []
     for i, z in enumerate(body.heights):
-        if lo <= z <= hi:
-            c = body.torso(i)
-            if c is not None and (best is None or c.tape_girth > best[1]):
-                best = (float(z), c.tape_girth)
-    if best is None:
+        t = body.stack[i].torso if lo <= z <= hi else None
+        if t is not None and len(t.points) >= 3:
+            try:
+                raw.append((ConvexHull(t.points).area, i))  # a 2D hull's "area" is its perimeter
+            except QhullError:
+                continue
+    if not raw:
         raise Missing("the scan has no torso sections between waist and crotch")
+    k = max(raw)[1]
+    best = None
+    for i in range(max(0, k - p.hip_refine_sections), min(len(body.heights), k + p.hip_refine_sections + 1)):
+        c = body.torso(i) if lo <= body.heights[i] <= hi else None
+        if c is not None and (best is None or c.tape_girth > best[1]):
+            best = (float(body.heights[i]), c.tape_girth)
+    if best is None:
+        raise Missing("no fitted torso section at the hip")
     warn = ("the fullest section is at the crotch end of the search: the hip may be lower",) \
         if best[0] < lo + p.hip_margin_mm else ()
-    return best[0], best[1], warn
+    ctx.cache["hip"] = (best[0], best[1], warn)
+    return ctx.cache["hip"]
 
 
 @measurement("hip_girth", "large_girth", seamly2d="hip_circ", freesewing="seat")

@@ -245,6 +245,8 @@ class MeasureParams:
         hip_margin_mm: the hip (fullest girth below the waist) is sought from
             this far above the crotch to this far below the waist; a maximum
             within this margin of the crotch end is reported with a warning.
+        hip_refine_sections: the fullest raw loop is found first; this many
+            stack sections on either side of it are fitted to decide.
         arc_margin_mm: surface lengths are measured on sections of the scan cut
             this far below and above their end points.
         arc_max_gap_mm: an end point further than this from its section curve
@@ -256,6 +258,7 @@ class MeasureParams:
     underbust_min_recess_mm: float = 1.0
     underbust_fallback_mm: float = 70.0
     hip_margin_mm: float = 20.0
+    hip_refine_sections: int = 5
     arc_margin_mm: float = 80.0
     arc_max_gap_mm: float = 15.0
 
