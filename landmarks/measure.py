@@ -25,7 +25,7 @@ from .pipeline import LandmarkResult
 from .shape import centre_back_length
 
 # Importing the definitions registers them; they live in their own module.
-from . import measure_defs  # noqa: F401,E402  (registration side effect)
+from . import measure_block, measure_defs  # noqa: F401,E402  (registration side effect)
 
 
 @dataclass

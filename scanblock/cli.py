@@ -35,16 +35,36 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"scanblock {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
 
-    for name, helptext in (("run", "the whole pipeline on one scan (today: sections and their picture)"),
-                           ("sections", "torso section curves from crotch to head top, as B-splines")):
-        p = sub.add_parser(name, help=helptext, description=helptext)
-        _add_scan_options(p)
-        p.add_argument("--out", required=True, help="output folder")
-        p.add_argument("--spacing", type=float, default=SectionParams().spacing_mm,
-                       help="distance between horizontal sections in mm (default %(default)s)")
-        p.add_argument("--knot-spacing", type=float, default=FitParams().knot_spacing_mm,
-                       help="arc length between B-spline knots in mm (default %(default)s)")
-        p.add_argument("--no-picture", action="store_true", help="skip sections.png")
+    p = sub.add_parser("run", help="the whole pipeline: sections, landmarks, measurements and the bodice block",
+                       description="Sections, landmarks, measurements (JSON, CSV, Seamly2D, FreeSewing) and the "
+                                   "bodice block (DXF, STEP, SVG, PDF) of one scan, in one folder.")
+    _add_landmark_options(p)
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the block pieces (default 0: net)")
+    p.add_argument("--no-picture", action="store_true", help="skip sections.png")
+
+    helptext = "torso section curves from crotch to head top, as B-splines"
+    p = sub.add_parser("sections", help=helptext, description=helptext)
+    _add_scan_options(p)
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--spacing", type=float, default=SectionParams().spacing_mm,
+                   help="distance between horizontal sections in mm (default %(default)s)")
+    p.add_argument("--knot-spacing", type=float, default=FitParams().knot_spacing_mm,
+                   help="arc length between B-spline knots in mm (default %(default)s)")
+    p.add_argument("--no-picture", action="store_true", help="skip sections.png")
+
+    p = sub.add_parser("block", help="the bodice block from a scan or a measurement file",
+                       description="Draft the close-fitting bodice block (back and front) from a scan, or from "
+                                   "the JSON of scanblock measure, and export it.")
+    p.add_argument("scan", metavar="SCAN|MEASUREMENTS.json", help="a scan file or a scanblock measure JSON")
+    p.add_argument("--units", choices=["mm", "cm", "m", "in"], help="scan units (default: detected)")
+    p.add_argument("--up", help="scan axis pointing up (default: detected)")
+    p.add_argument("--facing", help="scan axis the subject faces (default: detected)")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--format", default="dxf,step,svg,pdf", help="comma list of dxf, step, svg, pdf (default: all)")
+    p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the pieces (default 0: net block)")
+    p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
+                   help="a block option, e.g. --option bust_ease_mm=70 (see patterns.BlockOptions)")
 
     p = sub.add_parser("landmarks", help="the 15 upper-body landmarks, shape groups and corrections",
                        description="Find the study's 15 upper-body landmarks (left and right) on a scan.")
@@ -107,6 +127,31 @@ def _cmd_sections(args) -> int:
     s = res.scan
     print(f"{s.source}: {res.scan.frame.units}, up {s.frame.up}, stature {s.stature:.1f} mm, "
           f"{len(res.curves)} torso sections ({sum(c.bridged for c in res.curves)} bridged)")
+    for f in files:
+        print(f"wrote {f}")
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from .blocks import run_all
+
+    files = run_all(args.scan, args.out, args.seam_allowance, picture=not args.no_picture, units=args.units,
+                    up=args.up, facing=args.facing, config=args.config, overrides=args.set, profile=args.profile,
+                    weight_kg=args.weight)
+    for f in files:
+        print(f"wrote {f}")
+    return 0
+
+
+def _cmd_block(args) -> int:
+    from .blocks import block_options, parse_formats, run_block
+
+    formats = parse_formats(args.format)
+    opts = block_options(args.option)
+    kw = {"units": args.units, "up": args.up, "facing": args.facing}
+    block, files = run_block(args.scan, args.out, formats, args.seam_allowance, opts, **kw)
+    for w in block.warnings:
+        print(f"warning: {w}")
     for f in files:
         print(f"wrote {f}")
     return 0
@@ -229,8 +274,12 @@ def main(argv: list[str] | None = None) -> int:
         ap.print_help()
         return 2
     try:
-        if args.command in ("run", "sections"):
+        if args.command == "sections":
             return _cmd_sections(args)
+        if args.command == "run":
+            return _cmd_run(args)
+        if args.command == "block":
+            return _cmd_block(args)
         if args.command == "landmarks":
             return _cmd_landmarks(args)
         if args.command == "measure":

@@ -1,0 +1,138 @@
+"""1:1 drawings of the block: SVG (curves as exact cubic Béziers) and PDF, whole
+or tiled on A4, each with a 10 cm test square to check the print scale."""
+
+from __future__ import annotations
+
+import html
+import os
+
+import numpy as np
+
+from .bodice import Block
+from .layout import TEST_SQUARE_MM, extent, laid_out, piece_lines
+from .part import Part
+
+MARGIN_MM = 10.0
+A4_MM = (210.0, 297.0)
+
+
+def _frame(block: Block, sa: float) -> tuple[list[Part], float, float, float, float]:
+    parts = laid_out(block, sa)
+    x0, y0, x1, y1 = extent(parts, sa)
+    # room for the test square under the pieces
+    y0 -= TEST_SQUARE_MM + 2 * MARGIN_MM
+    return parts, x0 - MARGIN_MM, y0, x1 + MARGIN_MM, y1 + MARGIN_MM
+
+
+def to_svg(block: Block, seam_allowance_mm: float = 0.0) -> str:
+    """The laid-out block as SVG text: width and height in mm, one user unit = 1 mm."""
+    parts, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
+    w, h = x1 - x0, y1 - y0
+
+    def xy(p) -> str:
+        return f"{p[0] - x0:.3f},{y1 - p[1]:.3f}"
+
+    def poly(p: np.ndarray, closed: bool) -> str:
+        return "M " + " L ".join(xy(q) for q in p) + (" Z" if closed else "")
+
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.3f}mm" height="{h:.3f}mm" '
+           f'viewBox="0 0 {w:.3f} {h:.3f}">',
+           f"<title>{html.escape(block.subject or 'bodice block')}</title>",
+           '<g fill="none" stroke="black" stroke-width="0.3">']
+    for part in parts:
+        out.append(f'<g id="{part.name}">')
+        segs = part.outline.segments
+        d = [f"M {xy(segs[0].start)}"]
+        for s in segs:
+            if s.is_line:
+                d.append(f"L {xy(s.end)}")
+            else:
+                d.append("C " + " ".join(xy(c) for c in s.ctrl[1:]))
+        out.append(f'<path class="sew" d="{" ".join(d)} Z"/>')
+        if seam_allowance_mm > 0:
+            out.append(f'<path class="cut" d="{poly(part.cut_polygon(seam_allowance_mm), True)}"/>')
+        lines = piece_lines(part)
+        for key, colour in (("darts", "red"), ("notches", "blue"), ("grainline", "green")):
+            for pl in lines[key]:
+                out.append(f'<path class="{key}" stroke="{colour}" d="{poly(pl, False)}"/>')
+        a = part.label_anchor
+        for i, t in enumerate(part.label):
+            out.append(f'<text x="{a[0] - x0:.2f}" y="{y1 - a[1] + 6 * i:.2f}" font-size="4" fill="black" '
+                       f'stroke="none" font-family="sans-serif">{html.escape(t)}</text>')
+        out.append("</g>")
+    sx, sy = MARGIN_MM, h - MARGIN_MM - TEST_SQUARE_MM
+    out.append(f'<rect id="test_square" x="{sx:.3f}" y="{sy:.3f}" width="{TEST_SQUARE_MM:g}" '
+               f'height="{TEST_SQUARE_MM:g}"/>')
+    out.append(f'<text x="{sx + 3:.2f}" y="{sy + 8:.2f}" font-size="5" fill="black" stroke="none" '
+               f'font-family="sans-serif">10 cm test square</text>')
+    out.append("</g></svg>")
+    return "\n".join(out) + "\n"
+
+
+def _draw(ax, parts: list[Part], sa: float, square_at: tuple[float, float]) -> None:
+    for part in parts:
+        q = part.polygon(0.3)
+        ax.plot(*np.vstack([q, q[:1]]).T, color="k", lw=0.6)
+        if sa > 0:
+            c = part.cut_polygon(sa)
+            ax.plot(*np.vstack([c, c[:1]]).T, color="k", lw=0.3, ls="--")
+        lines = piece_lines(part)
+        for key, colour in (("darts", "r"), ("notches", "b"), ("grainline", "g")):
+            for pl in lines[key]:
+                ax.plot(pl[:, 0], pl[:, 1], color=colour, lw=0.5)
+        a = part.label_anchor
+        for i, t in enumerate(part.label):
+            ax.text(a[0], a[1] - 6 * i, t, fontsize=7, va="top")
+    sx, sy = square_at
+    s = TEST_SQUARE_MM
+    ax.plot([sx, sx + s, sx + s, sx, sx], [sy, sy, sy + s, sy + s, sy], color="k", lw=0.6)
+    ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top")
+
+
+def _figure(w_mm: float, h_mm: float):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(w_mm / 25.4, h_mm / 25.4))
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_axis_off()
+    return fig, ax
+
+
+def write_pdf(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
+    """One page exactly the size of the laid-out block, 1:1."""
+    parts, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
+    fig, ax = _figure(x1 - x0, y1 - y0)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    _draw(ax, parts, seam_allowance_mm, (x0 + MARGIN_MM, y0 + MARGIN_MM))
+    fig.savefig(path, format="pdf")
+
+
+def tiles(block: Block, seam_allowance_mm: float = 0.0, page_mm=A4_MM) -> list[tuple[float, float, float, float]]:
+    """The windows (x0, y0, x1, y1) of the drawing printed one per A4 page
+    (portrait, ``MARGIN_MM`` unprinted at each edge), left to right, top down."""
+    _, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
+    tw, th = page_mm[0] - 2 * MARGIN_MM, page_mm[1] - 2 * MARGIN_MM
+    nx, ny = int(np.ceil((x1 - x0) / tw)), int(np.ceil((y1 - y0) / th))
+    return [(x0 + i * tw, y1 - (j + 1) * th, x0 + (i + 1) * tw, y1 - j * th) for j in range(ny) for i in range(nx)]
+
+
+def write_pdf_tiled(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> int:
+    """The drawing 1:1 on A4 pages to print, trim at the frame and tape together;
+    each page names its row and column.  Returns the number of pages."""
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    parts, fx0, fy0, _, _ = _frame(block, seam_allowance_mm)
+    wins = tiles(block, seam_allowance_mm)
+    ncols = len({w[0] for w in wins})
+    with PdfPages(path) as pdf:
+        for k, (x0, y0, x1, y1) in enumerate(wins):
+            fig, ax = _figure(*A4_MM)
+            ax.set_xlim(x0 - MARGIN_MM, x1 + MARGIN_MM)
+            ax.set_ylim(y0 - MARGIN_MM, y1 + MARGIN_MM)
+            _draw(ax, parts, seam_allowance_mm, (fx0 + MARGIN_MM, fy0 + MARGIN_MM))
+            ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], color="0.6", lw=0.3)
+            ax.text(x0 + 2, y1 - 2, f"row {k // ncols + 1}, column {k % ncols + 1} of {len(wins)} pages",
+                    fontsize=6, va="top", color="0.4")
+            pdf.savefig(fig)
+    return len(wins)

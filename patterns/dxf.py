@@ -1,0 +1,92 @@
+"""DXF export: the apparel exchange flavour (AAMA / ASTM D6673 layers, one
+block per piece, R12 POLYLINEs) and a plain DXF for general CAD (named layers,
+LWPOLYLINEs, millimetres).
+
+AAMA layers written: 1 boundary (cutting line) and piece text, 4 notches,
+7 grainline, 8 internal lines and darts, 14 sew line, 15 annotation.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from .bodice import Block
+from .layout import laid_out, piece_lines
+
+AAMA_LAYERS = {"boundary": "1", "notch": "4", "grain": "7", "internal": "8", "sew": "14", "annotation": "15"}
+PLAIN_LAYERS = {"CUT": 7, "SEW": 5, "DARTS": 1, "NOTCHES": 3, "GRAINLINE": 2, "TEXT": 7}
+
+
+def _closed(p: np.ndarray) -> list[tuple[float, float]]:
+    return [(float(x), float(y)) for x, y in p]
+
+
+def write_aama(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
+    """AAMA/ASTM-style DXF: each piece a block (named after the piece) inserted
+    in model space; sew line on layer 14 and, with a seam allowance, the cutting
+    line on layer 1 (without one, the net outline is the boundary)."""
+    import ezdxf
+
+    import logging
+
+    log = logging.getLogger("ezdxf")
+    level = log.level
+    log.setLevel(logging.ERROR)  # R12 has no $INSUNITS: keep ezdxf's note about it off the terminal
+    try:
+        doc = ezdxf.new("R12")
+    finally:
+        log.setLevel(level)
+    doc.header["$MEASUREMENT"] = 1  # metric (R12 has no $INSUNITS; AAMA says "Units: METRIC" in text)
+    for name in AAMA_LAYERS.values():
+        if name not in doc.layers:
+            doc.layers.add(name)
+    msp = doc.modelspace()
+    msp.add_text("Units: METRIC", dxfattribs={"layer": "1", "height": 5.0}).set_placement((0.0, -20.0))
+    for part in laid_out(block, seam_allowance_mm):
+        blk = doc.blocks.new(name=part.name.upper())
+        cut = part.cut_polygon(seam_allowance_mm)
+        blk.add_polyline2d(_closed(cut), close=True, dxfattribs={"layer": "1"})
+        if seam_allowance_mm > 0:
+            blk.add_polyline2d(_closed(part.polygon()), close=True, dxfattribs={"layer": "14"})
+        lines = piece_lines(part)
+        for d in lines["darts"]:
+            blk.add_polyline2d(_closed(d), dxfattribs={"layer": "8"})
+        for n in lines["notches"]:
+            blk.add_line(tuple(n[0]), tuple(n[1]), dxfattribs={"layer": "4"})
+        for g in lines["grainline"]:
+            blk.add_line(tuple(g[0]), tuple(g[1]), dxfattribs={"layer": "7"})
+        a = part.label_anchor if part.label_anchor is not None else cut.mean(axis=0)
+        piece_text = [f"Piece Name: {part.name.upper()}", f"Quantity: {part.quantity}",
+                      f"Size: {block.subject or 'scan'}"]
+        for i, t in enumerate(piece_text):
+            blk.add_text(t, dxfattribs={"layer": "1", "height": 4.0}).set_placement((a[0], a[1] - 7.0 * i))
+        for i, t in enumerate(part.label):
+            blk.add_text(t, dxfattribs={"layer": "15", "height": 3.0}).set_placement(
+                (a[0], a[1] - 7.0 * (len(piece_text) + i)))
+        msp.add_blockref(blk.name, (0.0, 0.0), dxfattribs={"layer": "1"})
+    doc.saveas(path)
+
+
+def write_plain(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
+    """Plain DXF (R2010): every piece in model space on named layers CUT, SEW,
+    DARTS, NOTCHES, GRAINLINE and TEXT, millimetres."""
+    import ezdxf
+
+    doc = ezdxf.new("R2010", units=4)
+    for name, colour in PLAIN_LAYERS.items():
+        doc.layers.add(name, color=colour)
+    msp = doc.modelspace()
+    for part in laid_out(block, seam_allowance_mm):
+        msp.add_lwpolyline(_closed(part.cut_polygon(seam_allowance_mm)), close=True, dxfattribs={"layer": "CUT"})
+        if seam_allowance_mm > 0:
+            msp.add_lwpolyline(_closed(part.polygon()), close=True, dxfattribs={"layer": "SEW"})
+        lines = piece_lines(part)
+        for layer, key in (("DARTS", "darts"), ("NOTCHES", "notches"), ("GRAINLINE", "grainline")):
+            for pl in lines[key]:
+                msp.add_lwpolyline(_closed(pl), dxfattribs={"layer": layer})
+        a = part.label_anchor
+        for i, t in enumerate(part.label):
+            msp.add_text(t, dxfattribs={"layer": "TEXT", "height": 4.0}).set_placement((a[0], a[1] - 7.0 * i))
+    doc.saveas(path)

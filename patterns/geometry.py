@@ -1,0 +1,190 @@
+"""2D geometry of pattern pieces: paths of straight lines and cubic Bézier
+curves (millimetres, x right, y up), their lengths, points along them and
+smooth curves through given points with given end tangents."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+_GX, _GW = np.polynomial.legendre.leggauss(16)
+
+
+def P(x: float, y: float) -> np.ndarray:
+    """A 2D point."""
+    return np.array([float(x), float(y)])
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    n = float(np.hypot(v[0], v[1]))
+    if n == 0.0:
+        raise ValueError("zero-length direction")
+    return v / n
+
+
+def rotate(v, angle_rad: float) -> np.ndarray:
+    """Vector (or point about the origin) turned counter-clockwise."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    v = np.asarray(v, dtype=float)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A straight line (2 points) or a cubic Bézier curve (4 points)."""
+
+    ctrl: tuple
+
+    @classmethod
+    def line(cls, a, b) -> "Segment":
+        return cls((P(*a), P(*b)))
+
+    @classmethod
+    def cubic(cls, a, c1, c2, b) -> "Segment":
+        return cls((P(*a), P(*c1), P(*c2), P(*b)))
+
+    @property
+    def is_line(self) -> bool:
+        return len(self.ctrl) == 2
+
+    @property
+    def start(self) -> np.ndarray:
+        return self.ctrl[0]
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.ctrl[-1]
+
+    def __call__(self, t) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+        c = self.ctrl
+        if self.is_line:
+            return (1 - t) * c[0] + t * c[1]
+        return ((1 - t) ** 3) * c[0] + 3 * ((1 - t) ** 2) * t * c[1] + 3 * (1 - t) * t * t * c[2] + t ** 3 * c[3]
+
+    def derivative(self, t) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+        c = self.ctrl
+        if self.is_line:
+            return np.repeat((c[1] - c[0])[None], len(t), axis=0)
+        return 3 * ((1 - t) ** 2) * (c[1] - c[0]) + 6 * (1 - t) * t * (c[2] - c[1]) + 3 * t * t * (c[3] - c[2])
+
+    def tangent(self, t: float) -> np.ndarray:
+        """Unit tangent at parameter t (ends: the control-polygon direction if degenerate)."""
+        d = self.derivative(t)[0]
+        if np.hypot(*d) < 1e-12:
+            d = self.ctrl[-1] - self.ctrl[0]
+        return unit(d)
+
+    @property
+    def length(self) -> float:
+        if self.is_line:
+            return float(np.hypot(*(self.ctrl[1] - self.ctrl[0])))
+        edges = np.linspace(0.0, 1.0, 9)
+        total = 0.0
+        for a, b in zip(edges[:-1], edges[1:]):
+            x = 0.5 * (b - a) * (_GX + 1.0) + a
+            total += 0.5 * (b - a) * float(np.sum(_GW * np.linalg.norm(self.derivative(x), axis=1)))
+        return total
+
+    def sample(self, step_mm: float = 0.5) -> np.ndarray:
+        """Points along the segment no further than ``step_mm`` apart (end included)."""
+        if self.is_line:
+            return np.vstack(list(self.ctrl))
+        n = max(2, int(np.ceil(self.length / step_mm)) + 1)
+        return self(np.linspace(0.0, 1.0, n))
+
+    def reversed(self) -> "Segment":
+        return Segment(tuple(self.ctrl[::-1]))
+
+
+@dataclass(frozen=True)
+class Path:
+    """Connected segments, end of one at the start of the next."""
+
+    segments: tuple[Segment, ...]
+    closed: bool = False
+
+    @property
+    def length(self) -> float:
+        return float(sum(s.length for s in self.segments))
+
+    @property
+    def start(self) -> np.ndarray:
+        return self.segments[0].start
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.segments[-1].end
+
+    def polyline(self, step_mm: float = 0.5) -> np.ndarray:
+        """The path flattened; a closed path's last point is not repeated."""
+        pts = [self.segments[0].sample(step_mm)]
+        for s in self.segments[1:]:
+            pts.append(s.sample(step_mm)[1:])
+        p = np.vstack(pts)
+        if self.closed and np.allclose(p[0], p[-1]):
+            p = p[:-1]
+        return p
+
+    def gaps(self) -> float:
+        """Largest distance between one segment's end and the next one's start."""
+        segs = list(self.segments) + ([self.segments[0]] if self.closed else [])
+        return max((float(np.hypot(*(a.end - b.start))) for a, b in zip(segs[:-1], segs[1:])), default=0.0)
+
+    def reversed(self) -> "Path":
+        return Path(tuple(s.reversed() for s in self.segments[::-1]), self.closed)
+
+
+def smooth_through(points, start_tangent=None, end_tangent=None, tension: float = 1.0 / 3.0) -> list[Segment]:
+    """Cubic Bézier segments through ``points`` with continuous tangents
+    (Catmull-Rom directions), the first and last tangent directions imposed
+    where given: the curve leaves the first point along ``start_tangent`` and
+    arrives at the last point along ``end_tangent``."""
+    p = [P(*q) for q in points]
+    n = len(p)
+    if n < 2:
+        raise ValueError("a curve needs two points")
+    tang = []
+    for i in range(n):
+        if i == 0:
+            d = unit(start_tangent) if start_tangent is not None else unit(p[1] - p[0])
+        elif i == n - 1:
+            d = unit(end_tangent) if end_tangent is not None else unit(p[-1] - p[-2])
+        else:
+            d = unit(p[i + 1] - p[i - 1])
+        tang.append(d)
+    segs = []
+    for i in range(n - 1):
+        h = float(np.hypot(*(p[i + 1] - p[i]))) * tension
+        segs.append(Segment.cubic(p[i], p[i] + h * tang[i], p[i + 1] - h * tang[i + 1], p[i + 1]))
+    return segs
+
+
+def point_along(path: Path, distance: float) -> tuple[np.ndarray, np.ndarray]:
+    """(point, unit tangent) at an arc length along a path."""
+    left = distance
+    for s in path.segments:
+        L = s.length
+        if left <= L or s is path.segments[-1]:
+            t = _param_at(s, min(max(left, 0.0), L))
+            return s(t)[0], s.tangent(t)
+        left -= L
+    raise ValueError("empty path")
+
+
+def _param_at(s: Segment, d: float) -> float:
+    if s.is_line:
+        return d / max(s.length, 1e-12)
+    t = np.linspace(0, 1, 801)
+    q = s(t)
+    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(q, axis=0), axis=1))])
+    return float(np.interp(d, cum, t))
+
+
+def polygon_area(p: np.ndarray) -> float:
+    """Signed area (counter-clockwise positive)."""
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))

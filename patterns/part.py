@@ -1,0 +1,136 @@
+"""A pattern piece: named points, a closed outline, darts, notches, a grainline
+and a label, and the measurements and options it was drafted from (in the
+manner of FreeSewing's parts)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .geometry import Path, polygon_area
+
+
+@dataclass(frozen=True)
+class Dart:
+    """A dart: two legs from the edge to the apex.
+
+    Attributes:
+        name: e.g. "shoulder_dart".
+        leg_a, leg_b: where the dart's legs meet the outline.
+        apex: the dart's point.
+    """
+
+    name: str
+    leg_a: np.ndarray
+    leg_b: np.ndarray
+    apex: np.ndarray
+
+    @property
+    def intake(self) -> float:
+        """Width of the dart at the edge (mm)."""
+        return float(np.hypot(*(self.leg_a - self.leg_b)))
+
+    @property
+    def length(self) -> float:
+        """Distance from the middle of the legs to the apex (mm)."""
+        return float(np.hypot(*(0.5 * (self.leg_a + self.leg_b) - self.apex)))
+
+    @property
+    def angle_deg(self) -> float:
+        a, b = self.leg_a - self.apex, self.leg_b - self.apex
+        c = a @ b / (np.hypot(*a) * np.hypot(*b))
+        return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+
+
+@dataclass(frozen=True)
+class Notch:
+    """A balance notch: a point on the outline and the inward direction of its cut."""
+
+    name: str
+    point: np.ndarray
+    inward: np.ndarray
+    depth_mm: float = 6.0
+
+
+@dataclass(frozen=True)
+class Part:
+    """One pattern piece, net (sew line) geometry in mm.
+
+    Attributes:
+        name: piece name, e.g. "back".
+        outline: the closed sew line, counter-clockwise.
+        edges: the named edges of the outline (``{"side_seam": Path, ...}``).
+        points: named construction points.
+        darts: the piece's darts.
+        notches: balance notches.
+        grainline: (start, end) of the grainline.
+        label: title lines (piece, subject, quantity, date) and their anchor.
+        quantity: how many to cut; on_fold: cut with the centre line on a fold.
+        measurements: the measurement IDs the piece was drafted from.
+        options: the drafting options used.
+    """
+
+    name: str
+    outline: Path
+    edges: dict[str, Path]
+    points: dict[str, np.ndarray]
+    darts: tuple[Dart, ...] = ()
+    notches: tuple[Notch, ...] = ()
+    grainline: tuple[np.ndarray, np.ndarray] | None = None
+    label: tuple[str, ...] = ()
+    label_anchor: np.ndarray | None = None
+    quantity: int = 1
+    on_fold: bool = False
+    measurements: tuple[str, ...] = ()
+    options: dict = field(default_factory=dict)
+
+    def polygon(self, step_mm: float = 0.5) -> np.ndarray:
+        """The outline flattened to a polygon (counter-clockwise)."""
+        p = self.outline.polyline(step_mm)
+        return p if polygon_area(p) > 0 else p[::-1]
+
+    @property
+    def area(self) -> float:
+        """Area inside the sew line (mm^2)."""
+        return abs(polygon_area(self.polygon(0.2)))
+
+    def cut_polygon(self, seam_allowance_mm: float = 0.0, step_mm: float = 0.5) -> np.ndarray:
+        """The cutting line: the outline offset outward by the seam allowance
+        (mitred corners); the outline itself when the allowance is 0."""
+        p = self.polygon(step_mm)
+        if seam_allowance_mm <= 0:
+            return p
+        from shapely.geometry import Polygon
+
+        g = Polygon(p).buffer(seam_allowance_mm, join_style="mitre", mitre_limit=3.0)
+        q = np.asarray(g.exterior.coords)[:-1]
+        return q if polygon_area(q) > 0 else q[::-1]
+
+    def is_valid(self) -> bool:
+        """The outline is a simple (not self-intersecting) closed polygon."""
+        from shapely.geometry import Polygon
+
+        g = Polygon(self.polygon())
+        return bool(g.is_valid and g.exterior.is_simple and g.area > 0)
+
+    def bounds(self, seam_allowance_mm: float = 0.0) -> tuple[float, float, float, float]:
+        p = self.cut_polygon(seam_allowance_mm)
+        return float(p[:, 0].min()), float(p[:, 1].min()), float(p[:, 0].max()), float(p[:, 1].max())
+
+    def moved(self, offset) -> "Part":
+        """The piece translated by ``offset`` (for laying pieces out side by side)."""
+        from .geometry import Segment
+
+        o = np.asarray(offset, dtype=float)
+
+        def mp(path: Path) -> Path:
+            return Path(tuple(Segment(tuple(c + o for c in s.ctrl)) for s in path.segments), path.closed)
+
+        return Part(self.name, mp(self.outline), {k: mp(v) for k, v in self.edges.items()},
+                    {k: v + o for k, v in self.points.items()},
+                    tuple(Dart(d.name, d.leg_a + o, d.leg_b + o, d.apex + o) for d in self.darts),
+                    tuple(Notch(n.name, n.point + o, n.inward, n.depth_mm) for n in self.notches),
+                    None if self.grainline is None else (self.grainline[0] + o, self.grainline[1] + o),
+                    self.label, None if self.label_anchor is None else self.label_anchor + o,
+                    self.quantity, self.on_fold, self.measurements, dict(self.options))
