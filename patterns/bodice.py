@@ -172,7 +172,7 @@ def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part,
     edges = {
         "waist": Path((Segment.line((cb, 0.0), w_side),)),
         "side_seam": Path((Segment.line(w_side, top),)),
-        "armhole": Path(tuple(smooth_through([top, ab, sh], (-1.0, 0.0), up_out))),
+        "armhole": Path(tuple(smooth_through([top, ab, sh], _inward_normal(w_side, top), up_out))),
         "shoulder": Path((Segment.line(sh, sn),)),
         "neckline": Path(tuple(smooth_through([sn, nape], down_in, (-1.0, 0.0)))),
         "centre_back": Path((Segment.line(nape, (0.0, y_s)), Segment.line((0.0, y_s), (cb, 0.0)))),
@@ -196,6 +196,14 @@ def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part,
                  "bust_waist_difference_back_side"), asdict(o))
     return part, {"side_length": side_len, "shoulder_total": total_sh, "y_scye": y_s,
                   "suppression": {"centre_back": cb, "waist_dart": dart, "side": side}}
+
+
+def _inward_normal(a, b) -> np.ndarray:
+    """Unit normal of the seam a -> b turned towards the centre line (for a
+    side seam running up at +x): the armhole leaves the seam square to it, so
+    front and back armholes join without a kink."""
+    u = unit(np.asarray(b) - np.asarray(a))
+    return P(-u[1], u[0])
 
 
 def _dist_to(path: Path, q) -> float:
@@ -245,7 +253,7 @@ def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subje
     edges = {
         "waist": Path((Segment.line((0.0, 0.0), w_side),)),
         "side_seam": Path((Segment.line(w_side, lower), Segment.line(lower, upper), Segment.line(upper, top))),
-        "armhole": Path(tuple(smooth_through([top, ac, sh], (-1.0, 0.0), up_out))),
+        "armhole": Path(tuple(smooth_through([top, ac, sh], _inward_normal(upper, top), up_out))),
         "shoulder": Path((Segment.line(sh, sn),)),
         "neckline": Path(tuple(smooth_through([sn, fn], down_in, (-1.0, 0.0)))),
         "centre_front": Path((Segment.line(fn, (0.0, 0.0)),)),

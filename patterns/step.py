@@ -32,7 +32,6 @@ def write_step(block: Block, path: str | os.PathLike) -> None:
     """Write the pieces as one STEP file (millimetres)."""
     from build123d import Compound, export_step
 
-    comp = Compound(piece_faces(block))
-    comp.label = block.subject or "bodice block"
+    comp = Compound(children=piece_faces(block), label=block.subject or "bodice block")
     if not export_step(comp, str(path)):
         raise OSError(f"could not write STEP file {path}")

@@ -1,0 +1,261 @@
+"""The bodice block: geometric checks of the draft, and every export read back
+by a second reader (ezdxf and npm dxf-parser for DXF, OCP for STEP, pypdf for
+PDF, an XML parser for SVG)."""
+
+import json
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from landmarks import find_landmarks, measure
+from patterns import AAMA_LAYERS, BlockError, BlockOptions, draft_block, laid_out, to_svg, write_aama, write_plain
+from patterns.drawing import tiles, write_pdf, write_pdf_tiled
+from surfacing import prepare_scan
+
+NODE_DIR = Path(__file__).parent / "node"
+
+
+@pytest.fixture(scope="module")
+def values(sample_paths):
+    return {p.stem: measure(find_landmarks(prepare_scan(p))).flat() for p in sample_paths}
+
+
+@pytest.fixture(scope="module")
+def blocks(values):
+    return {k: draft_block(v, subject=k) for k, v in values.items()}
+
+
+def _angle(u, v) -> float:
+    u, v = np.asarray(u) / np.linalg.norm(u), np.asarray(v) / np.linalg.norm(v)
+    return float(np.degrees(np.arccos(np.clip(u @ v, -1, 1))))
+
+
+def _perimeter(p: np.ndarray, closed: bool = True) -> float:
+    q = np.vstack([p, p[:1]]) if closed else p
+    return float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum())
+
+
+def test_outlines_are_valid_closed_and_counter_clockwise(blocks):
+    for b in blocks.values():
+        for part in b.parts:
+            assert part.is_valid(), part.name
+            assert part.outline.gaps() < 1e-9
+            assert part.area > 2e4
+
+
+def test_side_seams_match_with_the_bust_dart_closed(blocks):
+    for b in blocks.values():
+        back, front = b.part("back"), b.part("front")
+        bust_dart = next(d for d in front.darts if d.name == "bust_dart")
+        assert bust_dart.intake > 5.0
+        assert front.edges["side_seam"].length - bust_dart.intake == pytest.approx(
+            back.edges["side_seam"].length, abs=0.1)
+
+
+def test_back_shoulder_is_front_shoulder_plus_dart(blocks, values):
+    for name, b in blocks.items():
+        back, front = b.part("back"), b.part("front")
+        dart = next(d for d in back.darts if d.name == "shoulder_dart")
+        assert back.edges["shoulder"].length == pytest.approx(front.edges["shoulder"].length + dart.intake, abs=0.1)
+        assert front.edges["shoulder"].length == pytest.approx(values[name]["shoulder_length"], abs=0.1)
+
+
+def test_back_shoulder_dart_points_at_the_scapular_point(blocks, values):
+    for name, b in blocks.items():
+        dart = next(d for d in b.part("back").darts if d.name == "shoulder_dart")
+        assert dart.apex[0] == pytest.approx(values[name]["scapular_from_centre_back"], abs=0.1)
+        bust = next(d for d in b.part("front").darts if d.name == "bust_dart")
+        bp = b.part("front").points["bust_point"]
+        assert np.linalg.norm(bust.apex - bp) == pytest.approx(BlockOptions().bust_dart_apex_offset_mm, abs=0.1)
+        assert bp[0] == pytest.approx(values[name]["bust_span"] / 2, abs=0.1)
+
+
+def test_no_kink_where_neckline_and_armhole_meet_the_seams(blocks):
+    for b in blocks.values():
+        for part in b.parts:
+            sh = part.edges["shoulder"]  # shoulder point -> side neck point
+            s_dir = sh.end - sh.start
+            neck = part.edges["neckline"].segments[0]  # leaves the side neck point
+            assert _angle(neck.tangent(0.0), s_dir) == pytest.approx(90.0, abs=0.5)
+            arm = part.edges["armhole"].segments
+            assert _angle(arm[-1].tangent(1.0), s_dir) == pytest.approx(90.0, abs=0.5)
+            side = part.edges["side_seam"].segments[-1]  # ends at the armhole
+            assert _angle(arm[0].tangent(0.0), side.tangent(1.0)) == pytest.approx(90.0, abs=0.5)
+
+
+def test_bust_line_girth_is_bust_plus_ease(blocks, values):
+    for name, b in blocks.items():
+        width = b.part("back").points["side_top"][0] + b.part("front").points["side_top"][0]
+        assert 2 * width == pytest.approx(values[name]["bust_girth"] + BlockOptions().bust_ease_mm, abs=0.1)
+    more = draft_block(values["female_average"], BlockOptions(bust_ease_mm=100.0))
+    w2 = more.part("back").points["side_top"][0] + more.part("front").points["side_top"][0]
+    assert 2 * w2 == pytest.approx(values["female_average"]["bust_girth"] + 100.0, abs=0.1)
+
+
+def test_waist_is_waist_plus_ease_without_darts(blocks, values):
+    for name, b in blocks.items():
+        total = 0.0
+        for part in b.parts:
+            waist = part.edges["waist"].length
+            dart = next(d for d in part.darts if d.name == "waist_dart").intake
+            total += waist - dart
+        assert 2 * total == pytest.approx(values[name]["waist_girth"] + BlockOptions().waist_ease_mm, abs=0.5)
+
+
+def test_seam_allowance_offsets_the_outline(blocks):
+    from shapely.geometry import Point, Polygon
+
+    part = blocks["female_thin"].part("back")
+    sew = Polygon(part.polygon())
+    cut = part.cut_polygon(10.0)
+    d = [sew.exterior.distance(Point(q)) for q in cut[::7]]
+    assert min(d) == pytest.approx(10.0, abs=0.05)
+    assert Polygon(cut).contains(sew)
+
+
+def test_missing_measurements_and_bad_options_are_clear():
+    with pytest.raises(BlockError, match="bust_girth"):
+        draft_block({"waist_girth": 700.0})
+    with pytest.raises(BlockError, match="non-negative"):
+        BlockOptions(bust_ease_mm=-5.0)
+
+
+def test_aama_dxf_reads_back_in_ezdxf_and_dxf_parser(blocks, tmp_path):
+    import ezdxf
+
+    b = blocks["female_average"]
+    f = tmp_path / "aama.dxf"
+    write_aama(b, f, seam_allowance_mm=10.0)
+    doc = ezdxf.readfile(f)
+    parts = {p.name.upper(): p for p in laid_out(b, 10.0)}
+    assert {blk.name for blk in doc.blocks if not blk.name.startswith("*")} >= set(parts)
+    for name, part in parts.items():
+        ents = list(doc.blocks[name])
+        assert {e.dxf.layer for e in ents} <= set(AAMA_LAYERS.values())
+        by = {lay: [e for e in ents if e.dxf.layer == lay and e.dxftype() == "POLYLINE"] for lay in ("1", "14")}
+        cut = [(v.dxf.location.x, v.dxf.location.y) for v in by["1"][0].vertices]
+        sew = [(v.dxf.location.x, v.dxf.location.y) for v in by["14"][0].vertices]
+        assert _perimeter(np.array(cut)) == pytest.approx(_perimeter(part.cut_polygon(10.0)), abs=0.1)
+        assert _perimeter(np.array(sew)) == pytest.approx(_perimeter(part.polygon()), abs=0.1)
+        texts = [e.dxf.text for e in ents if e.dxftype() == "TEXT"]
+        assert f"Piece Name: {name}" in texts and f"Quantity: {part.quantity}" in texts
+        assert sum(e.dxf.layer == "4" for e in ents) == len(part.notches)
+        assert sum(e.dxf.layer == "8" for e in ents) == len(part.darts)
+    assert sum(e.dxftype() == "INSERT" for e in doc.modelspace()) == len(parts)
+    # the independent parser
+    if shutil.which("node") is None or not (NODE_DIR / "node_modules" / "dxf-parser").is_dir():
+        pytest.fail("Node and tests/node/node_modules are needed: run `npm ci --prefix tests/node`")
+    p = subprocess.run(["node", str(NODE_DIR / "read_dxf.mjs"), str(f)], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    other = json.loads(p.stdout)["blocks"]
+    for name, part in parts.items():
+        ents = other[name]
+        sew = next(e for e in ents if e["layer"] == "14" and e["type"] == "POLYLINE")
+        assert _perimeter(np.array(sew["vertices"])) == pytest.approx(_perimeter(part.polygon()), abs=0.1)
+        assert {e["layer"] for e in ents} <= set(AAMA_LAYERS.values())
+
+
+def test_plain_dxf_reads_back(blocks, tmp_path):
+    import ezdxf
+
+    b = blocks["female_high_bmi"]
+    f = tmp_path / "plain.dxf"
+    write_plain(b, f)
+    doc = ezdxf.readfile(f)
+    assert doc.units == 4
+    cuts = [e for e in doc.modelspace() if e.dxf.layer == "CUT"]
+    parts = laid_out(b)
+    assert len(cuts) == len(parts)
+    for e, part in zip(cuts, parts):
+        assert e.closed
+        assert _perimeter(np.array([(x, y) for x, y, *_ in e.get_points()])) == pytest.approx(
+            _perimeter(part.polygon()), abs=0.1)
+
+
+def test_step_faces_read_back_with_the_same_areas(blocks, tmp_path):
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GProp import GProp_GProps
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    from patterns import write_step
+
+    b = blocks["female_thin"]
+    f = tmp_path / "block.step"
+    write_step(b, f)
+    r = STEPControl_Reader()
+    assert r.ReadFile(str(f)) == IFSelect_RetDone
+    r.TransferRoots()
+    exp = TopExp_Explorer(r.OneShape(), TopAbs_FACE)
+    areas = []
+    while exp.More():
+        g = GProp_GProps()
+        BRepGProp.SurfaceProperties_s(TopoDS.Face_s(exp.Current()), g)
+        areas.append(g.Mass())
+        exp.Next()
+    assert sorted(areas) == pytest.approx(sorted(p.area for p in b.parts), rel=1e-4)
+    assert b"back" in f.read_bytes() and b"front" in f.read_bytes()
+
+
+def test_svg_is_one_to_one_with_a_test_square(blocks):
+    svg = to_svg(blocks["female_average"], 10.0)
+    root = ET.fromstring(svg)
+    w, h = float(root.get("width").removesuffix("mm")), float(root.get("height").removesuffix("mm"))
+    vb = [float(x) for x in root.get("viewBox").split()]
+    assert vb[2] == pytest.approx(w) and vb[3] == pytest.approx(h)
+    ns = "{http://www.w3.org/2000/svg}"
+    sq = next(e for e in root.iter(f"{ns}rect") if e.get("id") == "test_square")
+    assert float(sq.get("width")) == 100.0 and float(sq.get("height")) == 100.0
+    assert {g.get("id") for g in root.iter(f"{ns}g")} >= {"back", "front"}
+
+
+def test_pdf_pages_are_one_to_one_and_a4(blocks, tmp_path):
+    from pypdf import PdfReader
+
+    from patterns.layout import extent
+
+    b = blocks["female_average"]
+    write_pdf(b, tmp_path / "b.pdf")
+    page = PdfReader(tmp_path / "b.pdf").pages[0]
+    x0, y0, x1, y1 = extent(laid_out(b))
+    w_mm = float(page.mediabox.width) * 25.4 / 72
+    assert w_mm == pytest.approx(x1 - x0 + 20.0, abs=0.2)  # 10 mm margin each side
+    n = write_pdf_tiled(b, tmp_path / "a4.pdf")
+    rd = PdfReader(tmp_path / "a4.pdf")
+    assert len(rd.pages) == n == len(tiles(b)) and n > 1
+    for pg in rd.pages:
+        assert float(pg.mediabox.width) == pytest.approx(595.28, abs=0.1)
+        assert float(pg.mediabox.height) == pytest.approx(841.89, abs=0.1)
+
+
+def test_cli_block_from_measurements_and_run(tmp_path, average_path):
+    run = subprocess.run([sys.executable, "-m", "scanblock.cli", "run", str(average_path), "--out", str(tmp_path / "r"),
+                          "--no-picture"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    for name in ("landmarks.json", "measurements.json", "female_average.smis", "freesewing.json", "block_aama.dxf",
+                 "block.dxf", "block.step", "block.svg", "block.pdf", "block_a4.pdf", "block.json"):
+        assert (tmp_path / "r" / name).is_file(), name
+    p = subprocess.run([sys.executable, "-m", "scanblock.cli", "block", str(tmp_path / "r" / "measurements.json"),
+                        "--out", str(tmp_path / "b"), "--format", "svg,dxf", "--option", "bust_ease_mm=80"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert sorted(f.name for f in (tmp_path / "b").iterdir()) == ["block.dxf", "block.json", "block.svg",
+                                                                  "block_aama.dxf"]
+    data = json.loads((tmp_path / "b" / "block.json").read_text())
+    m = json.loads((tmp_path / "r" / "measurements.json").read_text())["measurements"]
+    assert data["checks"]["bust_line_girth"] == pytest.approx(m["bust_girth"]["value"] + 80.0, abs=0.1)
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"schema": "scanblock.measurements/0.1",
+                               "measurements": {"bust_girth": {"value": 900.0}}}))
+    p = subprocess.run([sys.executable, "-m", "scanblock.cli", "block", str(bad), "--out", str(tmp_path / "x")],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "missing" in p.stderr and p.stderr.count("\n") == 1
+    assert not (tmp_path / "x").exists()
