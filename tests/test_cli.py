@@ -59,3 +59,13 @@ def test_info_reports_frame(average_path):
     info = json.loads(r.stdout)
     assert info["frame"]["units"] == "mm" and info["frame"]["up"] == "+z"
     assert 1500 < info["stature_mm"] < 1700
+
+
+def test_landmarks_and_measurements_do_not_load_the_cad_kernel(tmp_path, average_path):
+    code = ("import sys; from scanblock.cli import main; "
+            f"main(['measure', {str(average_path)!r}, '--csv', {str(tmp_path / 'm.csv')!r}]); "
+            "print(sorted(m for m in ('build123d', 'OCP', 'cadquery') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "[]"
+    assert (tmp_path / "m.csv").is_file()
