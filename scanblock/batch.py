@@ -5,7 +5,8 @@ stops the batch.
 For each scan ``NAME`` the folder ``OUT/NAME/`` receives ``landmarks.json``,
 ``measurements.json`` (written last: its presence marks the scan done, and a
 rerun skips it), ``measurements.csv``, ``NAME.smis`` (Seamly2D) and
-``freesewing.json``.  ``OUT/measurements.csv`` aggregates every scan's
+``freesewing.json`` and the bodice block (``block.json``, DXF and SVG by
+default).  ``OUT/measurements.csv`` aggregates every scan's
 measurements, shape factors and groups; ``OUT/summary.json`` lists each
 scan's status and the errors.  Workers only compute; every file is written
 atomically by the process that runs the batch, so a remote cluster needs no
@@ -24,7 +25,7 @@ from pathlib import Path
 
 from surfacing import ParameterError
 
-from .output import write_json, write_text
+from .output import atomic_write, write_json, write_text
 
 #: File extensions a folder given as input is searched for.
 SCAN_EXTENSIONS = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".xyz", ".csv", ".txt")
@@ -43,6 +44,7 @@ class BatchOptions:
     config: str | None = None
     overrides: tuple[str, ...] = ()
     profile: str = "none"
+    block_formats: tuple[str, ...] = ("dxf", "svg")
 
 
 def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
@@ -61,14 +63,36 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
         with _one_thread():  # one scan, one core: parallelism is across scans
             res, ms = run_measure(path, units=options.units, up=options.up, facing=options.facing,
                                   config=options.config, overrides=list(options.overrides), profile=options.profile)
+            files, warn = _block_files(ms, Path(path).stem, options.block_formats)
         return {"source": str(path), "status": "ok", "error": "", "seconds": time.perf_counter() - t0,
                 "landmarks": res.to_dict(), "measurements": ms.to_dict(), "measurements_csv": ms.to_csv(),
-                "seamly2d": to_seamly2d(ms), "freesewing": to_freesewing(ms)}
+                "seamly2d": to_seamly2d(ms), "freesewing": to_freesewing(ms), "block_files": files,
+                "warnings": warn}
     except Exception as exc:  # noqa: BLE001 -- one bad scan must never stop the batch
         from surfacing import ScanError
 
         msg = " ".join(str(exc).split()) if isinstance(exc, ScanError) else f"{type(exc).__name__}: {exc}"
         return {"source": str(path), "status": "error", "error": msg, "seconds": time.perf_counter() - t0}
+
+
+def _block_files(ms, subject: str, formats: tuple[str, ...]) -> tuple[dict[str, bytes], list[str]]:
+    """The bodice block's files as bytes (drafted in the worker, written by the
+    batch process); a block that cannot be drafted is a warning, not a failure."""
+    if not formats:
+        return {}, []
+    import tempfile
+
+    from patterns import BlockError, BlockOptions, draft_block
+
+    from .blocks import write_block_files
+
+    try:
+        block = draft_block(ms.flat(), BlockOptions(), subject)
+    except BlockError as exc:
+        return {}, [f"no bodice block: {exc}"]
+    with tempfile.TemporaryDirectory(prefix="scanblock_block_") as d:
+        files = write_block_files(block, d, list(formats))
+        return {f.name: f.read_bytes() for f in files}, list(block.warnings)
 
 
 def expand_inputs(inputs: list[str]) -> tuple[list[Path], list[tuple[str, str]]]:
@@ -136,6 +160,8 @@ def _write_scan(folder: Path, r: dict) -> None:
     write_text(folder / "measurements.csv", r["measurements_csv"])
     write_text(folder / f"{name}.smis", r["seamly2d"])
     write_json(folder / "freesewing.json", r["freesewing"])
+    for fname, data in r.get("block_files", {}).items():
+        atomic_write(folder / fname, lambda tmp, data=data: Path(tmp).write_bytes(data))
     write_json(folder / "measurements.json", r["measurements"])  # last: marks the scan done
 
 
@@ -276,7 +302,7 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
         else:
             rows[name] = _row(name, src, "error", None, ids)
         summary.scans.append({"name": name, "source": src, "status": r["status"], "error": r["error"],
-                              "seconds": round(r["seconds"], 3)})
+                              "seconds": round(r["seconds"], 3), "warnings": r.get("warnings", [])})
         n_done += 1
         _progress(n_done, total, len(summary.failed), t0, progress)
     summary.seconds = time.perf_counter() - t0

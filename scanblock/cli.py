@@ -94,6 +94,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--config", help="TOML file overriding method parameters")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE", help="override one parameter")
     p.add_argument("--profile", default="none", help="group corrections: none, study, or a TOML file")
+    p.add_argument("--block-format", default="dxf,svg",
+                   help="bodice block files per scan: comma list of dxf, step, svg, pdf, or none (default %(default)s)")
 
     p = sub.add_parser("validate", help="compare measurements with reference data (study Tables 5-10, ISO 20685-1)",
                        description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
@@ -209,7 +211,10 @@ def _cmd_measure(args) -> int:
 def _cmd_batch(args) -> int:
     from .batch import BatchOptions, run_batch
 
-    opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile)
+    from .blocks import parse_formats
+
+    fmts = () if args.block_format.strip().lower() == "none" else tuple(parse_formats(args.block_format))
+    opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile, fmts)
     _check_options(opts)
     s = run_batch(args.inputs, args.out, args.workers, args.scheduler, opts, progress=not args.no_progress)
     c = s.to_dict()["counts"]

@@ -102,3 +102,15 @@ def test_options_reach_the_workers(scans, tmp_path):
                   options=BatchOptions(profile="study"))
     lm = json.loads((tmp_path / "female_thin" / "landmarks.json").read_text())
     assert lm["profile"] == "study" and s.scans[0]["status"] == "ok"
+
+
+def test_the_block_is_drafted_per_scan(serial, scans, tmp_path):
+    out, _ = serial
+    for name in ("block_aama.dxf", "block.dxf", "block.svg", "block.json"):
+        assert (out / "female_average" / name).is_file(), name
+    blk = json.loads((out / "female_average" / "block.json").read_text())
+    m = json.loads((out / "female_average" / "measurements.json").read_text())["measurements"]
+    assert blk["checks"]["bust_line_girth"] == pytest.approx(m["bust_girth"]["value"] + 60.0, abs=0.1)
+    run_batch([str(scans / "female_thin.ply")], tmp_path, workers=1, progress=False,
+              options=BatchOptions(block_formats=()))
+    assert not list((tmp_path / "female_thin").glob("block*"))
