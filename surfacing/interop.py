@@ -82,3 +82,45 @@ def to_build123d(curve: ClosedCurve | OpenCurve, plane=None):
     from build123d import Edge
 
     return Edge(to_occ_edge(curve, plane))
+
+
+def to_occ_surface(surface):
+    """A :class:`~surfacing.surface.BSplineSurface` as an OpenCascade
+    ``Geom_BSplineSurface``: the same poles and knots, periodic in u."""
+    from OCP.Geom import Geom_BSplineSurface
+    from OCP.gp import gp_Pnt
+    from OCP.TColgp import TColgp_Array2OfPnt
+    from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+
+    ctrl = np.roll(np.asarray(surface.ctrl, dtype=float), _OCC_PERIODIC_SHIFT, axis=1)  # (nv, nu, 3)
+    nv, nu, _ = ctrl.shape
+    poles = TColgp_Array2OfPnt(1, nu, 1, nv)
+    for i in range(nu):
+        for j in range(nv):
+            poles.SetValue(i + 1, j + 1, gp_Pnt(*map(float, ctrl[j, i])))
+    uk, um = np.arange(nu + 1) / nu, np.ones(nu + 1, dtype=int)
+    vk, vm = np.unique(np.asarray(surface.v_knots, dtype=float), return_counts=True)
+
+    def arr(values, cls):
+        a = cls(1, len(values))
+        for i, x in enumerate(values, start=1):
+            a.SetValue(i, float(x) if cls is TColStd_Array1OfReal else int(x))
+        return a
+
+    return Geom_BSplineSurface(poles, arr(uk, TColStd_Array1OfReal), arr(vk, TColStd_Array1OfReal),
+                               arr(um, TColStd_Array1OfInteger), arr(vm, TColStd_Array1OfInteger), 3, 3,
+                               True, False)
+
+
+def to_occ_face(surface):
+    """The surface as an OpenCascade ``TopoDS_Face`` (its natural bounds)."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
+
+    return BRepBuilderAPI_MakeFace(to_occ_surface(surface), 1e-6).Face()
+
+
+def to_build123d_face(surface):
+    """The surface as a ``build123d.Face``."""
+    from build123d import Face
+
+    return Face(to_occ_face(surface))
