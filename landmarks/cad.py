@@ -80,8 +80,9 @@ def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfacePara
     neck = result.curves.get("neck_min_girth")
     if neck is not None:
         zmax = float(neck.points3d(np.linspace(0, 1, 64, endpoint=False))[:, 2].max()) + p.neck_above_min_girth_mm
-        if zmax - top > 6 * p.surface.section_spacing_mm:
-            out["neck"] = surface_between(scan, top, zmax, (), p.surface, label="neck")
+        start = out["torso"].z_range[1] - p.surface.margin_mm  # its first section is the torso's last
+        if zmax - start > 6 * p.surface.section_spacing_mm:
+            out["neck"] = surface_between(scan, start, zmax, (), p.surface, label="neck")
     return out
 
 

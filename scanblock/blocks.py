@@ -165,4 +165,7 @@ def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, p
     files += [d / n for n in ("landmarks.json", "landmarks.csv", "measurements.json", "measurements.csv",
                               f"{Path(scan).stem}.smis", "freesewing.json")]
     files += write_block_files(block, d, list(FORMATS), seam_allowance_mm)
+    from .cadfiles import write_cad_files
+
+    files += write_cad_files(res, d, ["step", "iges", "3dm"])
     return files

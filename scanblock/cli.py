@@ -72,6 +72,17 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", help="write the landmark JSON here (default: print it)")
     p.add_argument("--csv", help="write one CSV row per landmark here")
 
+    p = sub.add_parser("export", help="landmarks, curves and torso/neck surfaces as STEP, IGES and Rhino .3dm",
+                       description="Write the landmarks (named points), the landmark and section curves (exact "
+                                   "B-splines) and the torso and neck B-spline surfaces for CAD.")
+    _add_landmark_options(p)
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--format", default="step,iges,3dm,json,csv",
+                   help="comma list of step, iges, 3dm, json, csv (default: all)")
+    p.add_argument("--frame", choices=["canonical", "scan"], default="canonical",
+                   help="canonical mm (default) or the scan's own frame and units")
+    p.add_argument("--with-scan", action="store_true", help="put the scan mesh in the .3dm file too")
+
     p = sub.add_parser("measure", help="body measurements for pattern making and sizing surveys",
                        description="Take the bodice measurements and the study's heights from a scan's landmarks.")
     _add_landmark_options(p)
@@ -182,6 +193,18 @@ def _cmd_landmarks(args) -> int:
     return 0
 
 
+def _cmd_export(args) -> int:
+    from .cadfiles import parse_cad_formats, write_cad_files
+    from .pipeline import run_landmarks
+
+    formats = parse_cad_formats(args.format)
+    res = run_landmarks(args.scan, units=args.units, up=args.up, facing=args.facing, config=args.config,
+                        overrides=args.set, profile=args.profile, weight_kg=args.weight)
+    for f in write_cad_files(res, args.out, formats, args.frame, args.with_scan):
+        print(f"wrote {f}")
+    return 0
+
+
 def _cmd_measure(args) -> int:
     import json
 
@@ -289,6 +312,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_landmarks(args)
         if args.command == "measure":
             return _cmd_measure(args)
+        if args.command == "export":
+            return _cmd_export(args)
         if args.command == "validate":
             return _cmd_validate(args)
         if args.command == "batch":

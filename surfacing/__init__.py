@@ -18,7 +18,17 @@ from .errors import (
 )
 from .fitting import FitParams, estimate_noise
 from .frame import Frame, FrameParams, UNIT_SCALE, detect_frame
-from .interop import to_build123d, to_geomdl, to_occ_curve, to_occ_edge
+from .interop import (
+    to_build123d,
+    to_build123d_face,
+    to_cadquery,
+    to_geomdl,
+    to_occ_curve,
+    to_occ_edge,
+    to_occ_face,
+    to_occ_surface,
+)
+from .surface import BSplineSurface, SurfaceParams, loft, surface_between
 from .loading import MESH_FORMATS, POINT_FORMATS, RawScan, load_scan
 from .planes import Plane
 from .scan import Scan, ScanParams, prepare_scan
@@ -42,5 +52,6 @@ __all__ = [
     "SectionParams", "UNIT_SCALE", "UnknownFormatError", "body_sections", "close_chains",
     "detect_frame", "estimate_noise", "horizontal_sections", "load_scan", "plane_section",
     "prepare_scan", "slab_points", "slice_mesh", "to_build123d", "to_geomdl",
-    "to_occ_curve", "to_occ_edge",
+    "to_occ_curve", "to_occ_edge", "BSplineSurface", "SurfaceParams", "loft", "surface_between",
+    "to_build123d_face", "to_cadquery", "to_occ_face", "to_occ_surface",
 ]

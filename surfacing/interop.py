@@ -124,3 +124,15 @@ def to_build123d_face(surface):
     from build123d import Face
 
     return Face(to_occ_face(surface))
+
+
+def to_cadquery(curve_or_surface, plane=None):
+    """A fitted curve (a ``cadquery.Edge``) or surface (a ``cadquery.Face``) for
+    cadquery scripts; needs the ``cadquery`` extra."""
+    try:
+        import cadquery as cq
+    except ImportError:
+        raise ImportError("cadquery is not installed: pip install 'scanblock[cadquery]'") from None
+    if isinstance(curve_or_surface, (ClosedCurve, OpenCurve)):
+        return cq.Edge(to_occ_edge(curve_or_surface, plane))
+    return cq.Face(to_occ_face(curve_or_surface))
