@@ -72,6 +72,13 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", help="write the landmark JSON here (default: print it)")
     p.add_argument("--csv", help="write one CSV row per landmark here")
 
+    p = sub.add_parser("report", help="pictures and one self-contained HTML page of a scan's results",
+                       description="Views of the scan with its curves and labelled landmarks, close-ups, the "
+                                   "measurement and shape tables and the block, as PNGs and report.html "
+                                   "(interactive 3D view, works offline).")
+    _add_landmark_options(p)
+    p.add_argument("--out", required=True, help="output folder")
+
     p = sub.add_parser("export", help="landmarks, curves and torso/neck surfaces as STEP, IGES and Rhino .3dm",
                        description="Write the landmarks (named points), the landmark and section curves (exact "
                                    "B-splines) and the torso and neck B-spline surfaces for CAD.")
@@ -190,6 +197,15 @@ def _cmd_landmarks(args) -> int:
         n = sum(l.found for l in res.landmarks.values())
         print(f"{res.scan.source}: {n} of {len(res.landmarks)} landmarks found; groups "
               + ", ".join(f"{k}={v}" for k, v in res.factors.groups.items()))
+    return 0
+
+
+def _cmd_report(args) -> int:
+    from .report import run_report
+
+    for f in run_report(args.scan, args.out, units=args.units, up=args.up, facing=args.facing, config=args.config,
+                        overrides=args.set, profile=args.profile, weight_kg=args.weight):
+        print(f"wrote {f}")
     return 0
 
 
@@ -314,6 +330,8 @@ def main(argv: list[str] | None = None) -> int:
             return _cmd_measure(args)
         if args.command == "export":
             return _cmd_export(args)
+        if args.command == "report":
+            return _cmd_report(args)
         if args.command == "validate":
             return _cmd_validate(args)
         if args.command == "batch":

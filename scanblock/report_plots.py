@@ -1,0 +1,114 @@
+"""Pictures of one scan's results (matplotlib, PNG): front, side and back views
+with the section curves, the neck-base line, armscye curves, waistline and the
+labelled landmarks; close-ups of the neck, shoulder and armpit, and waist;
+the drafted block."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+#: View name -> (horizontal axis, its sign on screen, depth axis, its sign towards the viewer):
+#: the front view looks at the subject (her left on the right), the side view from her left.
+VIEWS = {"front": (0, 1.0, 1, -1.0), "side": (1, 1.0, 0, 1.0), "back": (0, -1.0, 1, 1.0)}
+CURVE_COLOURS = {"neck_line": "tab:red", "neck_min_girth": "tab:pink", "armscye_left": "tab:green",
+                 "armscye_right": "tab:green", "waistline": "tab:blue"}
+
+
+def _project(p: np.ndarray, view: str) -> np.ndarray:
+    h, hs, _, _ = VIEWS[view]
+    return np.column_stack([hs * p[:, h], p[:, 2]])
+
+
+def _visible(p: np.ndarray, view: str) -> np.ndarray:
+    """Points on the viewer's side of the body centre (for the landmark labels)."""
+    _, _, d, ds = VIEWS[view]
+    return ds * p[:, d] >= -20.0
+
+
+def draw_view(ax, result, view: str, window=None, sections_every: int = 10, label_size: float = 6.0) -> None:
+    """One view of the scan (points shaded by depth), its curves and landmarks."""
+    v = result.scan.vertices
+    _, _, d, ds = VIEWS[view]
+    q = _project(v, view)
+    depth = ds * v[:, d]
+    order = np.argsort(depth)
+    ax.scatter(q[order, 0], q[order, 1], s=1.0, c=depth[order], cmap="Greys", alpha=0.7, linewidths=0)
+    body = result.body
+    if body is not None:
+        for i in range(0, len(body.heights), sections_every):
+            c = body.torso(i)
+            if c is not None:
+                pts = c.points3d(np.linspace(0, 1, 200))
+                ax.plot(*_project(pts, view).T, color="tab:orange", lw=0.3, alpha=0.6)
+    for name, c in result.curves.items():
+        pts = c.points3d(np.linspace(0, 1, 300))
+        ax.plot(*_project(pts, view).T, color=CURVE_COLOURS.get(name, "k"), lw=1.0)
+    found = {k: np.asarray(l.position) for k, l in result.landmarks.items() if l.found}
+    if found:
+        p = np.array(list(found.values()))
+        q2 = _project(p, view)
+        vis = _visible(p, view)
+        ax.scatter(q2[:, 0], q2[:, 1], s=10, color="crimson", zorder=5)
+        for (k, _), xy, ok in zip(found.items(), q2, vis):
+            if ok and (window is None or (window[0] <= xy[0] <= window[1] and window[2] <= xy[1] <= window[3])):
+                ax.annotate(k, xy, xytext=(3, 2), textcoords="offset points", fontsize=label_size, color="crimson")
+    ax.set_aspect("equal")
+    if window is not None:
+        ax.set_xlim(window[0], window[1])
+        ax.set_ylim(window[2], window[3])
+    ax.set_title(view)
+    ax.set_axis_off()
+
+
+def _window(result, ids: list[str], view: str, pad: float = 60.0):
+    pts = [np.asarray(result.landmarks[k].position) for k in ids if k in result.landmarks and result.landmarks[k].found]
+    if not pts:
+        return None
+    q = _project(np.array(pts), view)
+    return (q[:, 0].min() - pad, q[:, 0].max() + pad, q[:, 1].min() - pad, q[:, 1].max() + pad)
+
+
+def write_pictures(result, block, out: Path) -> list[Path]:
+    """views.png, closeups.png and block.png in ``out`` (atomically)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from .output import atomic_write
+
+    files = []
+    fig = Figure(figsize=(15, 9), dpi=110)
+    for i, view in enumerate(VIEWS):
+        draw_view(fig.add_subplot(1, 3, i + 1), result, view)
+    fig.tight_layout()
+    atomic_write(out / "views.png", lambda f: fig.savefig(f, format="png"))
+    files.append(out / "views.png")
+    fig = Figure(figsize=(15, 5.5), dpi=110)
+    close = (("front", ["front_neck", "side_neck_left", "side_neck_right", "back_neck"], "neck"),
+             ("front", ["shoulder_left", "axilla_left", "front_axilla_fold_left", "front_mid_axilla_left",
+                        "side_neck_left"], "shoulder and armpit"),
+             ("side", ["back_waist", "front_waist", "side_waist_left"], "waist"))
+    for i, (view, ids, title) in enumerate(close):
+        ax = fig.add_subplot(1, 3, i + 1)
+        draw_view(ax, result, view, _window(result, ids, view), sections_every=5, label_size=7)
+        ax.set_title(f"{title} ({view})")
+    fig.tight_layout()
+    atomic_write(out / "closeups.png", lambda f: fig.savefig(f, format="png"))
+    files.append(out / "closeups.png")
+    if block is not None:
+        from patterns.drawing import MARGIN_MM, _draw, _frame
+
+        parts, x0, y0, x1, y1 = _frame(block, 0.0)
+        fig = Figure(figsize=((x1 - x0) / 80, (y1 - y0) / 80), dpi=100)
+        ax = fig.add_axes((0, 0, 1, 1))
+        ax.set_axis_off()
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        ax.set_aspect("equal")
+        _draw(ax, parts, 0.0, (x0 + MARGIN_MM, y0 + MARGIN_MM))
+        atomic_write(out / "block.png", lambda f: fig.savefig(f, format="png"))
+        files.append(out / "block.png")
+    return files

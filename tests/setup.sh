@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Install everything the test suite needs: the project with its test extra,
+# the Node packages of tests/node (FreeSewing Bella, dxf-parser), and headless
+# Chromium for the report page test (Debian's package, when it is missing).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+pip install -e ".[test]"
+npm ci --prefix tests/node --no-audit --no-fund
+if ! command -v chromium >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ]; then
+        apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium
+    else
+        sudo apt-get update -q && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium
+    fi
+fi
