@@ -168,4 +168,12 @@ def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, p
     from .cadfiles import write_cad_files
 
     files += write_cad_files(res, d, ["step", "iges", "3dm"])
-    return files
+    from patterns import to_svg
+
+    from .report_html import page
+    from .report_plots import write_pictures
+
+    pics = write_pictures(res, block, d)
+    svg = to_svg(block).split("?>", 1)[-1]
+    write_text(d / "report.html", page(res, ms, block, pics, svg))
+    return files + pics + [d / "report.html"]
