@@ -35,6 +35,9 @@ class SurfaceParams:
         section_spacing_mm: distance between the lofted sections.
         v_knot_spacing_mm: height of one knot span along the body.
         margin_mm: sections start and stop this far inside the height range.
+        section_noise_factor: the section fits of a surface follow their
+            points closer than a girth needs: the noise variance the fit may
+            leave is this fraction of the measured one (``FitParams.noise_factor``).
         own_points_mm: the deviation is measured on the scan points within
             this distance of a torso loop (of sections 1 mm apart): the
             surface's own points, not an arm or a hand beside the torso.
@@ -44,6 +47,7 @@ class SurfaceParams:
     section_spacing_mm: float = 2.0
     v_knot_spacing_mm: float = 4.0
     margin_mm: float = 2.0
+    section_noise_factor: float = 0.05
     own_points_mm: float = 5.0
 
     def __post_init__(self) -> None:
@@ -150,7 +154,8 @@ def loft(loops: list[tuple[float, np.ndarray]], params: SurfaceParams = SurfaceP
     if len(loops) < 6:
         raise ParameterError("a surface needs at least 6 sections")
     k = params.u_ctrl
-    fp = replace(fit, min_knots=k, max_knots=k, seam_direction=(0.0, 1.0))
+    fp = replace(fit, min_knots=k, max_knots=k, seam_direction=(0.0, 1.0),
+                 noise_factor=fit.noise_factor * params.section_noise_factor)
     zs = np.array([z for z, _ in loops])
     ctrl = np.array([fit_periodic(p, fp).ctrl for _, p in loops])  # (ns, k, 2)
     v = (zs - zs[0]) / (zs[-1] - zs[0])

@@ -43,10 +43,17 @@ def test_loft_of_analytic_sections_is_the_analytic_surface():
     assert (s.grid([0.0], v)[:, 0, 1] > 100.0).all()
 
 
+@pytest.mark.parametrize("name", ["female_thin", "female_high_bmi"])
+def test_torso_surface_within_1_5_mm_p95(sample_paths, name):
+    path = next(p for p in sample_paths if p.stem == name)
+    t = body_surfaces(find_landmarks(prepare_scan(path)))["torso"]
+    assert t.deviation["p95_mm"] <= 1.5 and t.deviation["mean_mm"] < 0.6 and t.deviation["n"] > 1000
+
+
 def test_torso_and_neck_surfaces_fit_the_scan(average):
     _, surfs = average
     t, n = surfs["torso"], surfs["neck"]
-    assert t.deviation["mean_mm"] < 1.0 and t.deviation["p95_mm"] < 3.0  # target 1.5: see the note
+    assert t.deviation["mean_mm"] < 0.6 and t.deviation["p95_mm"] <= 1.5
     assert n.deviation["p95_mm"] < 1.5 and n.deviation["n"] > 200
     assert t.z_range[1] == pytest.approx(n.z_range[0], abs=1e-6)  # they meet at the front neck point
     ring_t, ring_n = t.grid(np.linspace(0, 1, 90, endpoint=False), [1.0])[0], n.grid(np.linspace(0, 1, 90, endpoint=False), [0.0])[0]
