@@ -140,21 +140,35 @@ def run_block(source: str, out: str | os.PathLike, formats: list[str], seam_allo
 
 
 def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, picture: bool = True,
-            **scan_kwargs) -> list[Path]:
+            **scan_kwargs) -> tuple[list[Path], list[str]]:
     """The whole pipeline: sections, landmarks, measurements (JSON, CSV, Seamly2D,
-    FreeSewing) and the block in every format."""
+    FreeSewing), the block in every format, the CAD files and the report.
+
+    A block that cannot be drafted (a landmark the block needs is missing, as on
+    some point clouds) is left out with a warning; everything else is written.
+
+    Returns:
+        (files written, warnings)
+    """
     from landmarks.measurement_files import to_freesewing, to_seamly2d
-    from patterns import BlockError, BlockOptions, draft_block
+    from patterns import BlockError, BlockOptions, draft_block, to_svg
 
+    from .cadfiles import write_cad_files
     from .pipeline import run_measure, run_sections, write_sections
+    from .report_html import page
+    from .report_plots import write_pictures
 
+    if seam_allowance_mm < 0 or seam_allowance_mm > 50:
+        raise ParameterError(f"--seam-allowance must be between 0 and 50 mm, got {seam_allowance_mm}")
     d = Path(out)
     sec_kw = {k: scan_kwargs[k] for k in ("units", "up", "facing") if k in scan_kwargs}
     res, ms = run_measure(scan, **scan_kwargs)
+    warnings = []
     try:
         block = draft_block(ms.flat(), BlockOptions(), Path(scan).stem)
     except BlockError as exc:
-        raise ParameterError(f"{scan}: {exc}") from None
+        block = None
+        warnings.append(f"no bodice block: {exc}")
     files = write_sections(run_sections(scan, **sec_kw), d, picture=picture)
     write_json(d / "landmarks.json", res.to_dict())
     write_text(d / "landmarks.csv", res.to_csv())
@@ -164,16 +178,10 @@ def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, p
     write_json(d / "freesewing.json", to_freesewing(ms))
     files += [d / n for n in ("landmarks.json", "landmarks.csv", "measurements.json", "measurements.csv",
                               f"{Path(scan).stem}.smis", "freesewing.json")]
-    files += write_block_files(block, d, list(FORMATS), seam_allowance_mm)
-    from .cadfiles import write_cad_files
-
+    if block is not None:
+        files += write_block_files(block, d, list(FORMATS), seam_allowance_mm)
     files += write_cad_files(res, d, ["step", "iges", "3dm"])
-    from patterns import to_svg
-
-    from .report_html import page
-    from .report_plots import write_pictures
-
     pics = write_pictures(res, block, d)
-    svg = to_svg(block).split("?>", 1)[-1]
-    write_text(d / "report.html", page(res, ms, block, pics, svg))
-    return files + pics + [d / "report.html"]
+    svg = to_svg(block).split("?>", 1)[-1] if block is not None else None
+    write_text(d / "report.html", page(res, ms, block, pics, svg, warnings))
+    return files + pics + [d / "report.html"], warnings

@@ -155,11 +155,13 @@ def _cmd_sections(args) -> int:
 def _cmd_run(args) -> int:
     from .blocks import run_all
 
-    files = run_all(args.scan, args.out, args.seam_allowance, picture=not args.no_picture, units=args.units,
-                    up=args.up, facing=args.facing, config=args.config, overrides=args.set, profile=args.profile,
-                    weight_kg=args.weight)
+    files, warnings = run_all(args.scan, args.out, args.seam_allowance, picture=not args.no_picture,
+                              units=args.units, up=args.up, facing=args.facing, config=args.config,
+                              overrides=args.set, profile=args.profile, weight_kg=args.weight)
     for f in files:
         print(f"wrote {f}")
+    for w in warnings:
+        print(f"scanblock: warning: {w}", file=sys.stderr)
     return 0
 
 

@@ -25,14 +25,16 @@ def run_report(scan: str | os.PathLike, out: str | os.PathLike, **kwargs) -> lis
     from .report_plots import write_pictures
 
     res, ms = run_measure(scan, **kwargs)
+    warnings = []
     try:
         block = draft_block(ms.flat(), BlockOptions(), Path(scan).stem)
-    except BlockError:
+    except BlockError as exc:
         block = None
+        warnings.append(f"no bodice block: {exc}")
     d = Path(out)
     pics = write_pictures(res, block, d)
     svg = to_svg(block) if block is not None else None
     if svg is not None and svg.startswith("<?xml"):
         svg = svg.split("?>", 1)[1]
-    write_text(d / "report.html", page(res, ms, block, pics, svg))
+    write_text(d / "report.html", page(res, ms, block, pics, svg, warnings))
     return [*pics, d / "report.html"]

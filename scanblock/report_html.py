@@ -126,7 +126,7 @@ def _table(head: list[str], rows: list[list], numeric: set[int] = frozenset()) -
     return f"<table><tr>{h}</tr>{body}</table>"
 
 
-def page(result, ms, block, pictures: list[Path], block_svg: str | None) -> str:
+def page(result, ms, block, pictures: list[Path], block_svg: str | None, warnings: list[str] = ()) -> str:
     """The report page (HTML text)."""
     from landmarks import CATALOGUE
 
@@ -148,10 +148,13 @@ def page(result, ms, block, pictures: list[Path], block_svg: str | None) -> str:
                   for k, l in result.landmarks.items()], {1, 2, 3})
     pics = "".join(f"<h3>{html.escape(p.stem)}</h3>{_img(p)}" for p in pictures)
     svg = f'<h2>Bodice block</h2><div class="svg">{block_svg}</div>' if block_svg else ""
+    missing = [f"{k}: {l.missing_reason}" for k, l in result.landmarks.items() if not l.found]
+    notes = "".join(f"<li>{html.escape(w)}</li>" for w in [*warnings, *missing])
+    notes = f"<h2>Warnings</h2><ul>{notes}</ul>" if notes else ""
     buttons = "".join(f'<button data-yaw="{y}">{n}</button> ' for n, y in
                       (("front", 0.0), ("left side", 1.5708), ("back", 3.1416), ("right side", -1.5708)))
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>scanblock report: {src}</title>"
-            f"<style>{_CSS}</style></head><body><h1>scanblock report: {src}</h1>{info}"
+            f"<style>{_CSS}</style></head><body><h1>scanblock report: {src}</h1>{info}{notes}"
             f"<h2>3D view</h2><p>Drag to turn, wheel to zoom. {buttons}</p>"
             f"<div id='viewwrap'><canvas id='view' width='900' height='760'></canvas></div>"
             f"<script type='application/json' id='scene'>{json.dumps(scene(result))}</script>"

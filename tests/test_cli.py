@@ -69,3 +69,20 @@ def test_landmarks_and_measurements_do_not_load_the_cad_kernel(tmp_path, average
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines()[-1] == "[]"
     assert (tmp_path / "m.csv").is_file()
+
+
+def test_run_on_a_point_cloud_writes_what_it_can(tmp_path, average_path):
+    import trimesh
+
+    m = trimesh.load(average_path, process=False)
+    cloud = tmp_path / "cloud.ply"
+    trimesh.PointCloud(m.vertices).export(cloud)
+    r = _run("run", cloud, "--out", tmp_path / "o", "--no-picture")
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "o"
+    for name in ("landmarks.json", "measurements.json", "body.step", "body.3dm", "report.html"):
+        assert (out / name).is_file(), name
+    if "no bodice block" in r.stderr:
+        assert not (out / "block.dxf").exists() and "no bodice block" in (out / "report.html").read_text()
+    else:
+        assert (out / "block.dxf").is_file()
