@@ -20,7 +20,7 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import ParameterError
-from .fitting import FitParams, clamped_knots, periodic_coefficients, periodic_knots
+from .fitting import FitParams, clamped_knots, periodic_knots
 from .planes import Plane
 from .scan import Scan
 from .sections import SectionParams, horizontal_sections
