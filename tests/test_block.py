@@ -175,6 +175,16 @@ def test_plain_dxf_reads_back(blocks, tmp_path):
         assert e.closed
         assert _perimeter(np.array([(x, y) for x, y, *_ in e.get_points()])) == pytest.approx(
             _perimeter(part.polygon()), abs=0.1)
+    # the independent parser
+    p = subprocess.run(["node", str(NODE_DIR / "read_dxf.mjs"), str(f)], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    ents = json.loads(p.stdout)["entities"]
+    other = [e for e in ents if e["layer"] == "CUT"]
+    assert len(other) == len(parts) and {e["layer"] for e in ents} <= {"CUT", "SEW", "DARTS", "NOTCHES",
+                                                                       "GRAINLINE", "TEXT"}
+    for e, part in zip(other, parts):
+        assert e["type"] == "LWPOLYLINE" and e["closed"]
+        assert _perimeter(np.array(e["vertices"])) == pytest.approx(_perimeter(part.polygon()), abs=0.1)
 
 
 def test_step_faces_read_back_with_the_same_areas(blocks, tmp_path):
