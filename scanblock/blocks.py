@@ -20,13 +20,18 @@ FORMATS = {
 }
 
 
-def parse_formats(text: str) -> list[str]:
-    """``"dxf,svg"`` -> ["dxf", "svg"] (unknown names are a user error)."""
+def parse_choices(text: str, choices, option: str = "--format") -> list[str]:
+    """``"dxf,svg"`` -> ["dxf", "svg"]; names not in ``choices`` are a user error."""
     items = [t.strip().lower() for t in text.split(",") if t.strip()]
-    bad = [t for t in items if t not in FORMATS]
+    bad = [t for t in items if t not in choices]
     if bad or not items:
-        raise ParameterError(f"--format takes a comma list of {', '.join(FORMATS)}; got {text!r}")
+        raise ParameterError(f"{option} takes a comma list of {', '.join(choices)}; got {text!r}")
     return items
+
+
+def parse_formats(text: str) -> list[str]:
+    """Block formats: ``"dxf,svg"`` -> ["dxf", "svg"]."""
+    return parse_choices(text, FORMATS)
 
 
 def block_options(assignments: list[str]):
@@ -151,24 +156,17 @@ def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, p
         (files written, warnings)
     """
     from landmarks.measurement_files import to_freesewing, to_seamly2d
-    from patterns import BlockError, BlockOptions, draft_block, to_svg
 
     from .cadfiles import write_cad_files
     from .pipeline import run_measure, run_sections, write_sections
-    from .report_html import page
-    from .report_plots import write_pictures
+    from .report import draft_or_warn, write_report
 
     if seam_allowance_mm < 0 or seam_allowance_mm > 50:
         raise ParameterError(f"--seam-allowance must be between 0 and 50 mm, got {seam_allowance_mm}")
     d = Path(out)
     sec_kw = {k: scan_kwargs[k] for k in ("units", "up", "facing") if k in scan_kwargs}
     res, ms = run_measure(scan, **scan_kwargs)
-    warnings = []
-    try:
-        block = draft_block(ms.flat(), BlockOptions(), Path(scan).stem)
-    except BlockError as exc:
-        block = None
-        warnings.append(f"no bodice block: {exc}")
+    block, warnings = draft_or_warn(ms, Path(scan).stem)
     files = write_sections(run_sections(scan, **sec_kw), d, picture=picture)
     write_json(d / "landmarks.json", res.to_dict())
     write_text(d / "landmarks.csv", res.to_csv())
@@ -181,7 +179,5 @@ def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, p
     if block is not None:
         files += write_block_files(block, d, list(FORMATS), seam_allowance_mm)
     files += write_cad_files(res, d, ["step", "iges", "3dm"])
-    pics = write_pictures(res, block, d)
-    svg = to_svg(block).split("?>", 1)[-1] if block is not None else None
-    write_text(d / "report.html", page(res, ms, block, pics, svg, warnings))
-    return files + pics + [d / "report.html"], warnings
+    files += write_report(res, ms, block, warnings, d)
+    return files, warnings

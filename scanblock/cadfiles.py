@@ -15,11 +15,10 @@ CAD_FORMATS = {"step": "body.step", "iges": "body.igs", "3dm": "body.3dm", "json
 
 
 def parse_cad_formats(text: str) -> list[str]:
-    items = [t.strip().lower() for t in text.split(",") if t.strip()]
-    bad = [t for t in items if t not in CAD_FORMATS]
-    if bad or not items:
-        raise ParameterError(f"--format takes a comma list of {', '.join(CAD_FORMATS)}; got {text!r}")
-    return items
+    """CAD formats: ``"step,3dm"`` -> ["step", "3dm"]."""
+    from .blocks import parse_choices
+
+    return parse_choices(text, CAD_FORMATS)
 
 
 def write_cad_files(result, out: str | os.PathLike, formats: list[str], frame: str = "canonical",
