@@ -7,9 +7,11 @@
   area), put back on the surface straight below/above on the middle section.
 * Armscye curve: the section by the plane through the temporary axilla and
   the shoulder point that contains the front-back (y) direction.
-* Axilla: the lowest point of the armscye curve under the arm (not medial of
-  the temporary axilla by more than ``axilla_medial_mm``: below the armpit the
-  tilted plane runs into the side of the torso).
+* Axilla: the lowest point of the armscye curve under the arm (a local minimum
+  of height, not medial of the temporary axilla by more than
+  ``axilla_medial_mm``: below the armpit the tilted plane runs into the side of
+  the torso; nor more than ``axilla_below_temporary_mm`` below it, where noise
+  or a scanner hole lets the plane run on down the torso side).
 * Front / back axilla folds: transverse lines across the armscye curve every
   2 mm upward from the axilla; where a line is less than 0.8 mm longer than
   the one below, its front and back ends.
@@ -130,24 +132,23 @@ def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams) -> np.nd
     return avg
 
 
-def _lowest_near(arm: SectionCurve, ax0: np.ndarray, sgn: float, medial_mm: float) -> np.ndarray | None:
-    """The bottom of the armscye's U under the arm: the lowest point of the
-    curve that is not more than ``medial_mm`` medial of the temporary axilla
-    (below the armpit the tilted plane runs into the side of the torso)."""
-    u = np.arange(4096) / 4096
-    pts = arm.points3d(u)
-    ok = sgn * (pts[:, 0] - ax0[0]) >= -medial_mm
+def _lowest_near(arm: SectionCurve, ax0: np.ndarray, sgn: float, medial_mm: float,
+                 below_mm: float) -> np.ndarray | None:
+    """The bottom of the armscye's U under the arm: the lowest local minimum of
+    height on the curve that is not more than ``medial_mm`` medial of the
+    temporary axilla (below the armpit the tilted plane runs into the side of
+    the torso) nor more than ``below_mm`` below it (where noise or a hole lets
+    the plane run on down the torso side)."""
+    down = np.array([-arm.plane.xdir[2], -arm.plane.ydir[2]])  # local direction of -z
+    lows, _ = arm.curve.extremes_along(down)
+    if not len(lows):
+        return None
+    q = arm.points3d(lows)
+    ok = (sgn * (q[:, 0] - ax0[0]) >= -medial_mm) & (q[:, 2] >= ax0[2] - below_mm)
     if not ok.any():
         return None
-    k = int(np.argmin(np.where(ok, pts[:, 2], np.inf)))
-    down = np.array([-arm.plane.xdir[2], -arm.plane.ydir[2]])  # refine: local minimum of z
-    lows, _ = arm.curve.extremes_along(down, (u[k] - 0.01, u[k] + 0.01))
-    if len(lows):
-        q = arm.points3d(lows)
-        j = int(np.argmin(q[:, 2]))
-        if sgn * (q[j, 0] - ax0[0]) >= -medial_mm:
-            return q[j]
-    return pts[k]
+    q = q[ok]
+    return q[int(np.argmin(q[:, 2]))]
 
 
 def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
@@ -174,7 +175,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         for k in _IDS[1:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "no armscye curve")
         return ArmscyeResult(out, None, tuple(ax0))
-    axilla = _lowest_near(arm, ax0, sgn, p.axilla_medial_mm)
+    axilla = _lowest_near(arm, ax0, sgn, p.axilla_medial_mm, p.axilla_below_temporary_mm)
     if axilla is None or axilla[2] < ax0[2] - p.armscye_below_mm + 2.0:
         # the plane ran down the arm: the curve is cut at the region's floor
         axilla = np.asarray(ax0, dtype=float)

@@ -111,6 +111,7 @@ class ArmscyeParams:
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
             far medial of the temporary axilla.
+        axilla_below_temporary_mm: ... and at most this far below it.
         min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored when
             the arm is looked for as a loop of its own.
         shoulder_region_below_mm: the shoulder sections are cut from the scan
@@ -133,6 +134,7 @@ class ArmscyeParams:
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
+    axilla_below_temporary_mm: float = 12.0
     min_arm_area_mm2: float = 500.0
     shoulder_region_below_mm: float = 200.0
     shoulder_reach_mm: float = 150.0
