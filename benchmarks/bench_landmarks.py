@@ -8,14 +8,10 @@ Target (issue #3): under 2 s at 200k vertices.
 
 from __future__ import annotations
 
-import argparse
-import tempfile
 import time
 from pathlib import Path
 
-from threadpoolctl import threadpool_limits
-
-from bench_sections import make_mesh, median_runs, parse_sizes
+from bench_sections import sized_runs
 from landmarks import find_landmarks
 from surfacing import load_scan, prepare_scan
 
@@ -36,16 +32,9 @@ def run_once(path: Path) -> dict[str, float]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sizes", default="12k,200k")
-    ap.add_argument("--repeat", type=int, default=3)
-    args = ap.parse_args()
-    sizes = parse_sizes(args.sizes)
-    with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
-        for n in sizes:
-            nv, med = median_runs(run_once, make_mesh(n, Path(tmp)), args.repeat)
-            stages = "  ".join(f"{k} {v:.3f}" for k, v in med.items() if k not in ("total", "found"))
-            print(f"{nv:>8} vertices: total {med['total']:.3f} s ({int(med['found'])}/26 found)  |  {stages}")
+    for nv, med in sized_runs(run_once, __doc__, "12k,200k", 3):
+        stages = "  ".join(f"{k} {v:.3f}" for k, v in med.items() if k not in ("total", "found"))
+        print(f"{nv:>8} vertices: total {med['total']:.3f} s ({int(med['found'])}/26 found)  |  {stages}")
 
 
 if __name__ == "__main__":

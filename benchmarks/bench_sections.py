@@ -48,6 +48,20 @@ def median_runs(run, path: Path, repeat: int) -> tuple[int, dict[str, float]]:
     return nv, {k: statistics.median(r[k] for r in runs) for k in runs[0]}
 
 
+def sized_runs(run, doc: str, sizes: str, repeat: int, header=None):
+    """Parse ``--sizes`` and ``--repeat`` (defaults given), then yield
+    ``(vertices, median stage times)`` per size, on one core, meshes in a temp dir."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", default=sizes)
+    ap.add_argument("--repeat", type=int, default=repeat)
+    args = ap.parse_args()
+    with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
+        if header is not None:
+            print(header(args.repeat))
+        for n in parse_sizes(args.sizes):
+            yield median_runs(run, make_mesh(n, Path(tmp)), args.repeat)
+
+
 def run_once(path: Path) -> dict[str, float]:
     t0 = time.perf_counter()
     raw = load_scan(path)
@@ -64,17 +78,13 @@ def run_once(path: Path) -> dict[str, float]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sizes", default="50k,200k,1M")
-    ap.add_argument("--repeat", type=int, default=5)
-    args = ap.parse_args()
-    sizes = parse_sizes(args.sizes)
-    with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
-        print(f"{'vertices':>9} {'load':>7} {'frame':>7} {'sections':>9} {'fits':>7} {'total':>7}  curves  (median s of {args.repeat})")
-        for n in sizes:
-            nv, med = median_runs(run_once, make_mesh(n, Path(tmp)), args.repeat)
-            print(f"{nv:>9} {med['load']:7.3f} {med['frame+clean']:7.3f} {med['sections']:9.3f} "
-                  f"{med['fits']:7.3f} {med['total']:7.3f}  {int(med['n_curves'])}")
+    def header(repeat: int) -> str:
+        return (f"{'vertices':>9} {'load':>7} {'frame':>7} {'sections':>9} {'fits':>7} {'total':>7}  curves  "
+                f"(median s of {repeat})")
+
+    for nv, med in sized_runs(run_once, __doc__, "50k,200k,1M", 5, header):
+        print(f"{nv:>9} {med['load']:7.3f} {med['frame+clean']:7.3f} {med['sections']:9.3f} "
+              f"{med['fits']:7.3f} {med['total']:7.3f}  {int(med['n_curves'])}")
 
 
 if __name__ == "__main__":

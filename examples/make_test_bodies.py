@@ -87,7 +87,12 @@ class BodySpec:
     neck_flex_deg: float = 0.0  # + flexed forward, - extended backward (neck01 + neck02)
     clavicle_elev_deg: float = 0.0  # + shoulders raised, - sloped (both clavicles)
     lean_deg: float = 0.0  # + upper body leaning forward, - backward (spine03..01)
-    groups: dict = field(default_factory=dict)  # shape groups by construction
+    groups: dict = field(default_factory=dict)  # shape groups changed by construction
+
+    @property
+    def all_groups(self) -> dict:
+        """Every shape group: the upright posture's (N), the base's BMI group, the changes."""
+        return {**N, "bmi": self.base, **self.groups}
 
 
 @dataclass(frozen=True)
@@ -107,56 +112,38 @@ class Variant:
 
 BASES = {"thin": 0, "normal": 1, "obese": 2}  # index in make_sample_scans.SAMPLES
 
-# Shape groups of the upright scanning posture of the samples; BodySpec.groups override them.
+# Shape groups of the upright scanning posture of the samples (BodySpec.all_groups).
 N = {"neck": "normal", "shoulder": "normal", "upper_body": "normal", "arms": "apart",
      "stature": "medium", "cup": "medium"}
 
 BODIES = [
-    BodySpec("thin", "thin", groups={**N, "bmi": "thin"}),
-    BodySpec("normal", "normal", groups={**N, "bmi": "normal"}),
-    BodySpec("obese", "obese", groups={**N, "bmi": "obese"}),
-    BodySpec("normal_neck_forward", "normal", neck_flex_deg=22.0,
-             groups={**N, "bmi": "normal", "neck": "forward"}),
-    BodySpec("normal_neck_backward", "normal", neck_flex_deg=-15.0,
-             groups={**N, "bmi": "normal", "neck": "backward"}),
-    BodySpec("thin_neck_forward", "thin", neck_flex_deg=22.0,
-             groups={**N, "bmi": "thin", "neck": "forward"}),
-    BodySpec("obese_neck_forward", "obese", neck_flex_deg=18.0,
-             groups={**N, "bmi": "obese", "neck": "forward"}),
-    BodySpec("normal_shoulders_raised", "normal", clavicle_elev_deg=10.0,
-             groups={**N, "bmi": "normal", "shoulder": "raised"}),
-    BodySpec("normal_shoulders_sloped", "normal", clavicle_elev_deg=-8.0,
-             groups={**N, "bmi": "normal", "shoulder": "sloped"}),
-    BodySpec("thin_shoulders_sloped", "thin", clavicle_elev_deg=-8.0,
-             groups={**N, "bmi": "thin", "shoulder": "sloped"}),
-    BodySpec("obese_shoulders_raised", "obese", clavicle_elev_deg=10.0,
-             groups={**N, "bmi": "obese", "shoulder": "raised"}),
-    BodySpec("normal_lean_forward", "normal", lean_deg=8.0,
-             groups={**N, "bmi": "normal", "upper_body": "forward"}),
-    BodySpec("normal_lean_backward", "normal", lean_deg=-8.0,
-             groups={**N, "bmi": "normal", "upper_body": "backward"}),
-    BodySpec("thin_lean_forward", "thin", lean_deg=8.0,
-             groups={**N, "bmi": "thin", "upper_body": "forward"}),
-    BodySpec("obese_lean_backward", "obese", lean_deg=-7.0,
-             groups={**N, "bmi": "obese", "upper_body": "backward"}),
-    BodySpec("normal_arms_touching", "normal", arm_abduction_deg=9.0,
-             groups={**N, "bmi": "normal", "arms": "touching"}),
-    BodySpec("obese_arms_touching", "obese", arm_abduction_deg=20.0,
-             groups={**N, "bmi": "obese", "arms": "touching"}),
-    BodySpec("normal_short", "normal", stature_mm=1500.0,
-             groups={**N, "bmi": "normal", "stature": "short"}),
-    BodySpec("normal_tall", "normal", stature_mm=1750.0,
-             groups={**N, "bmi": "normal", "stature": "tall"}),
-    BodySpec("normal_cup_small", "normal", phenotypes={"cupsize": 0.1},
-             groups={**N, "bmi": "normal", "cup": "small"}),
-    BodySpec("normal_cup_large", "normal", phenotypes={"cupsize": 0.9},
-             groups={**N, "bmi": "normal", "cup": "large"}),
+    BodySpec("thin", "thin"),
+    BodySpec("normal", "normal"),
+    BodySpec("obese", "obese"),
+    BodySpec("normal_neck_forward", "normal", neck_flex_deg=22.0, groups={"neck": "forward"}),
+    BodySpec("normal_neck_backward", "normal", neck_flex_deg=-15.0, groups={"neck": "backward"}),
+    BodySpec("thin_neck_forward", "thin", neck_flex_deg=22.0, groups={"neck": "forward"}),
+    BodySpec("obese_neck_forward", "obese", neck_flex_deg=18.0, groups={"neck": "forward"}),
+    BodySpec("normal_shoulders_raised", "normal", clavicle_elev_deg=10.0, groups={"shoulder": "raised"}),
+    BodySpec("normal_shoulders_sloped", "normal", clavicle_elev_deg=-8.0, groups={"shoulder": "sloped"}),
+    BodySpec("thin_shoulders_sloped", "thin", clavicle_elev_deg=-8.0, groups={"shoulder": "sloped"}),
+    BodySpec("obese_shoulders_raised", "obese", clavicle_elev_deg=10.0, groups={"shoulder": "raised"}),
+    BodySpec("normal_lean_forward", "normal", lean_deg=8.0, groups={"upper_body": "forward"}),
+    BodySpec("normal_lean_backward", "normal", lean_deg=-8.0, groups={"upper_body": "backward"}),
+    BodySpec("thin_lean_forward", "thin", lean_deg=8.0, groups={"upper_body": "forward"}),
+    BodySpec("obese_lean_backward", "obese", lean_deg=-7.0, groups={"upper_body": "backward"}),
+    BodySpec("normal_arms_touching", "normal", arm_abduction_deg=9.0, groups={"arms": "touching"}),
+    BodySpec("obese_arms_touching", "obese", arm_abduction_deg=20.0, groups={"arms": "touching"}),
+    BodySpec("normal_short", "normal", stature_mm=1500.0, groups={"stature": "short"}),
+    BodySpec("normal_tall", "normal", stature_mm=1750.0, groups={"stature": "tall"}),
+    BodySpec("normal_cup_small", "normal", phenotypes={"cupsize": 0.1}, groups={"cup": "small"}),
+    BodySpec("normal_cup_large", "normal", phenotypes={"cupsize": 0.9}, groups={"cup": "large"}),
     BodySpec("thin_stooped", "thin", neck_flex_deg=18.0, clavicle_elev_deg=-7.0, lean_deg=7.0,
-             groups={**N, "bmi": "thin", "neck": "forward", "shoulder": "sloped",
+             groups={"neck": "forward", "shoulder": "sloped",
                      "upper_body": "forward"}),
     BodySpec("obese_tall_erect", "obese", stature_mm=1700.0, neck_flex_deg=-12.0,
              clavicle_elev_deg=8.0, lean_deg=-6.0, phenotypes={"cupsize": 0.8},
-             groups={**N, "bmi": "obese", "neck": "backward", "shoulder": "raised",
+             groups={"neck": "backward", "shoulder": "raised",
                      "upper_body": "backward", "stature": "tall", "cup": "large"}),
 ]
 
@@ -471,7 +458,7 @@ def main(argv=None) -> int:
                 "upper_body_lean_deg": spec.lean_deg,
                 "head": "kept level (world rotation identity)",
             },
-            "groups": spec.groups,
+            "groups": spec.all_groups,
             "factors": factors,
             "groups_by_study_criteria": study_groups,
             "measures": {

@@ -86,7 +86,7 @@ def coronal_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None
     i = body.index(zc)
     t = body.torso(i)
     yc = float(t.curve.centroid[1]) if t is not None else 0.0
-    c = body.curve(Plane.vertical((0.0, yc, zc), 90.0), lo - 100.0, hi + 100.0)
+    c = body.curve(Plane.vertical((0.0, yc, zc), 90.0), lo - p.coronal_margin_mm, hi + p.coronal_margin_mm)
     if c is None:
         return None
     us = c.curve.curvature_extrema("min")
@@ -111,7 +111,7 @@ def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams) -> np.nd
     curves = []
     for off in p.shoulder_offsets_mm:
         x = ax[0] + sgn * off
-        plane = Plane.vertical((x, ax[1], ax[2] + 40.0), 0.0)
+        plane = Plane.vertical((x, ax[1], ax[2] + p.shoulder_plane_rise_mm), 0.0)
         sec = body.section(plane, ax[2] - p.shoulder_region_below_mm, body.scan.stature)
         cands = [lp for lp in sec.loops if abs(lp.centroid[0] - ax[1]) < p.shoulder_reach_mm]
         if not cands:

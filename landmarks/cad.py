@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from surfacing import Plane, SectionCurve
-from surfacing.surface import BSplineSurface, SurfaceParams, surface_between
+from surfacing.surface import MIN_SECTIONS, BSplineSurface, SurfaceParams, surface_between
 
 from .pipeline import LandmarkResult
 
@@ -81,7 +81,7 @@ def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfacePara
     if neck is not None:
         zmax = float(neck.points3d(np.linspace(0, 1, 64, endpoint=False))[:, 2].max()) + p.neck_above_min_girth_mm
         start = out["torso"].z_range[1] - p.surface.margin_mm  # its first section is the torso's last
-        if zmax - start > 6 * p.surface.section_spacing_mm:
+        if zmax - start > MIN_SECTIONS * p.surface.section_spacing_mm:
             out["neck"] = surface_between(scan, start, zmax, (), p.surface, label="neck")
     return out
 

@@ -20,9 +20,8 @@ from surfacing import Plane, SectionCurve
 
 from .measurements import CATALOGUE, FUNCTIONS, MEASUREMENT_SCHEMA, Measurement, Missing
 from .params import MeasureParams
-from .paths import arc_between, surface_arc
+from .paths import surface_arc
 from .pipeline import LandmarkResult
-from .shape import centre_back_length
 
 # Importing the definitions registers them; they live in their own module.
 from . import measure_block, measure_defs  # noqa: F401,E402  (registration side effect)
@@ -190,4 +189,4 @@ def _normalise(r) -> tuple:
     return float(value), method, uses, dict(sides), warn
 
 
-__all__ = ["Context", "MeasurementSet", "measure", "arc_between", "centre_back_length"]
+__all__ = ["Context", "MeasurementSet", "measure"]

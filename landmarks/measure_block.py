@@ -43,6 +43,14 @@ def _at_x(c, x: float, side_dir) -> np.ndarray:
     return p[int(np.argmax(p @ np.asarray(side_dir)))]
 
 
+def centre_and_sides(ctx, c) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """(centre back, centre front, {left, right side points}) of a horizontal
+    section: the sides at half the depth between the centre points."""
+    cx = _centre_x(ctx)
+    cb, cf = _at_x(c, cx, BACK), _at_x(c, cx, FRONT)
+    return cb, cf, _side_points(c, 0.5 * (cb[1] + cf[1]))
+
+
 def sector_arcs(ctx, z: float) -> dict[str, float]:
     """Half-body arc lengths of the section at height ``z`` per sector (mean of
     both sides): back_centre, back_side, front_side, front_centre."""
@@ -50,9 +58,7 @@ def sector_arcs(ctx, z: float) -> dict[str, float]:
     if key in ctx.cache:
         return ctx.cache[key]
     c = ctx.horizontal(z)
-    cx = _centre_x(ctx)
-    cb, cf = _at_x(c, cx, BACK), _at_x(c, cx, FRONT)
-    sides = _side_points(c, 0.5 * (cb[1] + cf[1]))
+    cb, cf, sides = centre_and_sides(ctx, c)
     out = {"back_centre": [], "back_side": [], "front_side": [], "front_centre": []}
     for s, sgn in (("left", 1.0), ("right", -1.0)):
         scap, bust = ctx.p(f"scapular_{s}"), ctx.p(f"bust_{s}")
@@ -88,26 +94,27 @@ for _sector, _what in (("back_centre", "centre back to scapular line"),
     measurement(f"bust_waist_difference_{_sector}", "length")(_difference(_sector, _what))
 
 
+def _bust_half(ctx, side_dir) -> float:
+    """Taut arc of the bust section between its side points, on one side."""
+    c = ctx.horizontal(_bust_z(ctx))
+    _, _, sides = centre_and_sides(ctx, c)
+    return arc_between(c, sides["left"], sides["right"], side_dir).taut_length
+
+
 @measurement("bust_front", "large_girth", freesewing="bustFront")
 def bust_front(ctx):
     """Bust front: the front part of the bust girth, side to side across the
     bust points at bust level, taken as a tape."""
-    c = ctx.horizontal(_bust_z(ctx))
-    cx = _centre_x(ctx)
-    sides = _side_points(c, 0.5 * (_at_x(c, cx, BACK)[1] + _at_x(c, cx, FRONT)[1]))
-    return arc_between(c, sides["left"], sides["right"], FRONT).taut_length, \
-        "taut arc of the bust section between its side points, front", ("bust_left", "bust_right")
+    return _bust_half(ctx, FRONT), "taut arc of the bust section between its side points, front", \
+        ("bust_left", "bust_right")
 
 
 @measurement("bust_back", "large_girth")
 def bust_back(ctx):
     """Bust back: the back part of the bust girth, side to side across the back
     at bust level, taken as a tape."""
-    c = ctx.horizontal(_bust_z(ctx))
-    cx = _centre_x(ctx)
-    sides = _side_points(c, 0.5 * (_at_x(c, cx, BACK)[1] + _at_x(c, cx, FRONT)[1]))
-    return arc_between(c, sides["left"], sides["right"], BACK).taut_length, \
-        "taut arc of the bust section between its side points, back", ("bust_left", "bust_right")
+    return _bust_half(ctx, BACK), "taut arc of the bust section between its side points, back", \
+        ("bust_left", "bust_right")
 
 
 @measurement("scapular_from_centre_back", "breadth", bilateral=True)

@@ -12,7 +12,7 @@ import numpy as np
 
 from surfacing import Plane
 
-from .body import hull_edges
+from .body import hull_edges, points_at
 from .measurements import Missing, measurement
 from .paths import arc_between, nearest_loop_curve
 from .shape import centre_back_length
@@ -107,7 +107,8 @@ def underbust_height(ctx, side: str) -> tuple[float, tuple[str, ...]]:
     p = ctx.params
     b = ctx.p(f"bust_{side}")
     lo, hi = b[2] - p.underbust_search_mm[1], b[2] - p.underbust_search_mm[0]
-    c = nearest_loop_curve(ctx.body, Plane.vertical(b, 0.0), b[None], lo - 20.0, b[2] + 20.0, p.arc_max_gap_mm)
+    m = p.underbust_profile_margin_mm
+    c = nearest_loop_curve(ctx.body, Plane.vertical(b, 0.0), b[None], lo - m, b[2] + m, p.arc_max_gap_mm)
     if c is None:
         raise Missing(f"no vertical section through bust_{side}")
     pts = c.points3d(np.arange(4000) / 4000)
@@ -261,7 +262,7 @@ def back_waist_length(ctx):
     """Back waist length: from the back neck point down the spine to the back
     waist point, following the mid-sagittal contour of the back."""
     bn, bw = ctx.p("back_neck"), ctx.p("back_waist")
-    v = centre_back_length(ctx.body, bn, bw, ctx.params.arc_margin_mm)
+    v = centre_back_length(ctx.body, bn, bw, ctx.params.arc_margin_mm, ctx.result.params.shape.back_profile_inset_mm)
     if v is None:
         raise Missing("no mid-sagittal section of the back")
     return v, "surface length on the mid-sagittal plane", ("back_neck", "back_waist")
@@ -293,8 +294,6 @@ def _drop_to_waist(ctx, start: np.ndarray, side_dir, taut: bool) -> float:
                            start[2] + ctx.params.arc_margin_mm, ctx.params.arc_max_gap_mm)
     if c is None:
         raise Missing("no vertical section through the start point")
-    from .body import points_at
-
     us = points_at(c, 2, w)
     if not len(us):
         raise Missing("the vertical section does not reach the waist level")

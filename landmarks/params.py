@@ -66,6 +66,8 @@ class NeckParams:
             many sections on either side of it are fitted to decide.
         min_tilted_fraction: a tilted section shorter than this fraction of the
             horizontal minimum is a stray loop, not the neck.
+        tilt_region_margin_mm: the part of the scan the tilted sections are cut
+            from reaches this much below the lowest tilted plane.
     """
 
     search_from_top_mm: tuple[float, float] = (150.0, 350.0)
@@ -80,6 +82,7 @@ class NeckParams:
     neck_line_region_mm: float = 150.0
     front_recess: str = "hull"
     region_radius_factor: float = 2.0
+    tilt_region_margin_mm: float = 10.0
     refine_sections: int = 5
     min_tilted_fraction: float = 0.5
 
@@ -124,6 +127,10 @@ class ArmscyeParams:
             highest point of the coronal outline curving concavely tighter
             than this radius...
         crease_min_x_mm: ...at least this far from the mid-sagittal plane.
+        coronal_margin_mm: the coronal outline is cut from the scan this far
+            below and above the search range.
+        shoulder_plane_rise_mm: the sagittal shoulder sections pass through a
+            point this far above the temporary axilla.
     """
 
     search_range: tuple[float, float] = (0.62, 0.85)
@@ -141,6 +148,8 @@ class ArmscyeParams:
     fallback_axilla_fraction: float = 0.75
     armscye_above_mm: float = 60.0
     crease_min_x_mm: float = 60.0
+    coronal_margin_mm: float = 100.0
+    shoulder_plane_rise_mm: float = 40.0
 
 
 @dataclass(frozen=True)
@@ -207,6 +216,8 @@ class ShapeParams:
         volume_min_loop_mm: loops shorter than this are left out of the volume.
         back_length_margin_mm: margin of the sagittal section that measures
             the centre back length, beyond back neck and back waist.
+        back_profile_inset_mm: that section's plane passes through a point this
+            far in front of the back (inside the body), so its loop is the torso.
         bmi_thin, bmi_obese: BMI < thin is "thin", >= obese is "obese" (WHO).
         neck_slope_forward, neck_slope_backward: neck slope <= forward is
             "forward", >= backward is "backward".
@@ -220,6 +231,7 @@ class ShapeParams:
     volume_spacing_mm: float = 5.0
     volume_min_loop_mm: float = 5.0
     back_length_margin_mm: float = 60.0
+    back_profile_inset_mm: float = 60.0
     bmi_thin: float = 18.5
     bmi_obese: float = 25.0
     neck_slope_forward: float = 0.70
@@ -244,6 +256,8 @@ class MeasureParams:
             is no fold; the underbust is then taken ``underbust_fallback_mm``
             below the bust point, with a warning.
         underbust_fallback_mm: see ``underbust_min_recess_mm``.
+        underbust_profile_margin_mm: the vertical profile through the bust
+            point is cut from the scan this far beyond the search range.
         hip_margin_mm: the hip (fullest girth below the waist) is sought from
             this far above the crotch to this far below the waist; a maximum
             within this margin of the crotch end is reported with a warning.
@@ -259,6 +273,7 @@ class MeasureParams:
     underbust_search_mm: tuple[float, float] = (20.0, 180.0)
     underbust_min_recess_mm: float = 1.0
     underbust_fallback_mm: float = 70.0
+    underbust_profile_margin_mm: float = 20.0
     hip_margin_mm: float = 20.0
     hip_refine_sections: int = 5
     arc_margin_mm: float = 80.0

@@ -35,10 +35,10 @@ def scan_volume_l(body: Body, p: ShapeParams) -> float:
 
 
 def centre_back_length(body: Body, back_neck: np.ndarray, back_waist: np.ndarray,
-                       margin_mm: float) -> float | None:
+                       margin_mm: float, inset_mm: float) -> float | None:
     """Back neck to back waist along the mid-sagittal back surface (mm)."""
     zm = 0.5 * (back_neck[2] + back_waist[2])
-    c = body.curve(Plane.vertical((0.0, 0.5 * (back_neck[1] + back_waist[1]) - 60.0, zm), 0.0),
+    c = body.curve(Plane.vertical((0.0, 0.5 * (back_neck[1] + back_waist[1]) - inset_mm, zm), 0.0),
                    back_waist[2] - margin_mm, back_neck[2] + margin_mm)
     if c is None:
         return None
@@ -80,7 +80,7 @@ def shape_factors(body: Body, lm: dict[str, Landmark], p: ShapeParams,
     neck = None
     if fn is not None and bn is not None and bw is not None:
         ang = np.degrees(np.arctan2(bn[2] - fn[2], bn[1] - fn[1]))
-        cbl = centre_back_length(body, bn, bw, p.back_length_margin_mm)
+        cbl = centre_back_length(body, bn, bw, p.back_length_margin_mm, p.back_profile_inset_mm)
         if cbl:
             neck = float(ang / (cbl / 10.0))
     sl = []

@@ -22,7 +22,11 @@ from scipy import stats
 
 from surfacing import ParameterError, ScanNotFoundError
 
-from .measurements import CATALOGUE
+from .measurements import CATALOGUE, ISO_TOLERANCE_MM
+
+#: Maximum allowable error of columns that are not catalogue measurements (mm):
+#: ISO 20685-1's for heights.
+DEFAULT_TOLERANCE_MM = ISO_TOLERANCE_MM["height"]
 
 #: mm per unit of the CSV values.
 UNIT_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -120,7 +124,7 @@ def tolerance_of(column: str, units: str, default_mm: float, given: dict[str, fl
 
 
 def validate(measured: Table, reference: Table, by: str | None = None, units: str = "mm",
-             default_tolerance_mm: float = 4.0, tolerances: dict[str, float] | None = None,
+             default_tolerance_mm: float = DEFAULT_TOLERANCE_MM, tolerances: dict[str, float] | None = None,
              confidence: float = 0.95) -> tuple[list[Row], dict]:
     """Compare every measurement the two tables share, overall and per group.
 

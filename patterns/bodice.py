@@ -46,6 +46,24 @@ REQUIRED = (
 )
 
 
+#: Waist suppression shares (back: centre back, dart, side; front: side, dart)
+#: used when the scan's bust-to-waist differences are all zero or negative.
+DEFAULT_BACK_SHARES = (0.2, 0.5, 0.3)
+DEFAULT_FRONT_SHARES = (0.35, 0.65)
+#: Checks that the measurements make a block: the scye line at least this far
+#: above the waist, the front armhole at least this deep, the bust point at
+#: least this far inside the front's width beyond the dart's end.
+MIN_SCYE_HEIGHT_MM = 50.0
+MIN_ARMHOLE_DEPTH_MM = 20.0
+BUST_POINT_MARGIN_MM = 10.0
+#: Grainline from this far above the waist to this far below the armhole, at
+#: this fraction of the bust-line width (back) / of the bust point's x (front);
+#: label anchor as fractions of (width, scye height).
+GRAIN_ENDS_MM = (40.0, 30.0)
+GRAIN_AT = {"back": 0.35, "front": 0.5}
+LABEL_AT = {"back": (0.4, 0.55), "front": (0.5, 0.5)}
+
+
 class BlockError(ValueError):
     """The measurements cannot make a block (missing or contradictory)."""
 
@@ -72,7 +90,16 @@ class BlockOptions:
         front_waist_dart_apex_offset_mm: the front waist dart ends this far
             below the bust point.
         max_centre_back_shaping_mm: the centre back seam takes at most this.
+        shoulder_dart_min_fraction, shoulder_dart_max_fraction: the back
+            shoulder dart's centre stays within this part of the shoulder line
+            (from the side neck point) however far the scapular point lies.
+        min_dart_length_mm: the back shoulder dart is at least this long.
+        min_back_neck_rise_mm: the back side neck point lies at least this far
+            above the nape.
+        min_front_neck_depth_mm: the front side neck point lies at least this
+            far above the centre front neck point.
         notch_depth_mm: depth of balance notches.
+        double_notch_mm: spacing of the back armhole's double notch.
     """
 
     bust_ease_mm: float = 60.0
@@ -88,7 +115,13 @@ class BlockOptions:
     bust_dart_below_armhole_mm: float = 50.0
     front_waist_dart_apex_offset_mm: float = 15.0
     max_centre_back_shaping_mm: float = 20.0
+    shoulder_dart_min_fraction: float = 0.3
+    shoulder_dart_max_fraction: float = 0.7
+    min_dart_length_mm: float = 40.0
+    min_back_neck_rise_mm: float = 10.0
+    min_front_neck_depth_mm: float = 20.0
     notch_depth_mm: float = 6.0
+    double_notch_mm: float = 8.0
 
     def __post_init__(self) -> None:
         for k, v in asdict(self).items():
@@ -98,6 +131,8 @@ class BlockOptions:
             raise BlockError("block option back_waist_dart_height must be between 0.2 and 0.95")
         if self.bust_dart_fraction > 1.0:
             raise BlockError("block option bust_dart_fraction must be at most 1")
+        if not self.shoulder_dart_min_fraction <= self.shoulder_dart_max_fraction <= 1.0:
+            raise BlockError("block options: shoulder_dart_min_fraction <= shoulder_dart_max_fraction <= 1")
 
 
 @dataclass(frozen=True)
@@ -132,6 +167,11 @@ def _notches_at(edge: Path, distances: list[float], inward_sign: float, depth: f
     return out
 
 
+def _grainline(x: float, armhole_y: float) -> tuple[np.ndarray, np.ndarray]:
+    """A grainline parallel to the centre line at ``x``."""
+    return P(x, GRAIN_ENDS_MM[0]), P(x, armhole_y - GRAIN_ENDS_MM[1])
+
+
 def _label(piece: str, subject: str, qty: int, fold: bool) -> tuple[str, ...]:
     return (f"Piece: {piece}", f"Subject: {subject or '-'}",
             f"Quantity: {qty}" + (" on fold" if fold else ""), f"Date: {_dt.date.today().isoformat()}",
@@ -143,27 +183,29 @@ def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part,
     sdir = P(np.cos(th), -np.sin(th))
     down_in, up_out = P(-np.sin(th), -np.cos(th)), P(np.sin(th), np.cos(th))
     nape = P(0.0, m["back_waist_length"])
-    sn = P(0.5 * m["neck_width"] + o.neck_ease_mm, max(m["side_neck_to_waist_back"], nape[1] + 10.0))
+    sn = P(0.5 * m["neck_width"] + o.neck_ease_mm,
+           max(m["side_neck_to_waist_back"], nape[1] + o.min_back_neck_rise_mm))
     total_sh = m["shoulder_length"] + o.back_shoulder_dart_mm
     sh = sn + total_sh * sdir
     y_s = nape[1] - m["armscye_depth"] - o.armhole_drop_mm
-    if y_s < 50.0:
+    if y_s < MIN_SCYE_HEIGHT_MM:
         raise BlockError("the scye line falls below the waist: check armscye_depth and back_waist_length")
     top = P(wb, y_s)
     ab = P(0.5 * m["across_back"] + o.across_back_ease_mm, 0.5 * (sh[1] + y_s))
     # shoulder dart: centred where the shoulder line passes over the scapular point
     scx = m["scapular_from_centre_back"]
-    t_c = float(np.clip((scx - sn[0]) / max(sdir[0], 1e-6), 0.3 * total_sh, 0.7 * total_sh))
+    t_c = float(np.clip((scx - sn[0]) / max(sdir[0], 1e-6), o.shoulder_dart_min_fraction * total_sh,
+                        o.shoulder_dart_max_fraction * total_sh))
     c = sn + t_c * sdir
     legs = (c - 0.5 * o.back_shoulder_dart_mm * sdir, c + 0.5 * o.back_shoulder_dart_mm * sdir)
     apex = P(scx, sn[1] - m["scapular_below_side_neck"])
-    if apex[1] > c[1] - 40.0:
-        apex = P(apex[0], c[1] - 40.0)
+    if apex[1] > c[1] - o.min_dart_length_mm:
+        apex = P(apex[0], c[1] - o.min_dart_length_mm)
     # waist suppression
     target = 0.5 * m["waist_back"] + 0.25 * o.waist_ease_mm
     supp = wb - target
     c1, c2 = m["bust_waist_difference_back_centre"], m["bust_waist_difference_back_side"]
-    cb, dart, side = _shares([0.5 * c1, 0.5 * c1 + 0.5 * c2, 0.5 * c2], max(supp, 0.0), [0.2, 0.5, 0.3])
+    cb, dart, side = _shares([0.5 * c1, 0.5 * c1 + 0.5 * c2, 0.5 * c2], max(supp, 0.0), DEFAULT_BACK_SHARES)
     if cb > o.max_centre_back_shaping_mm:
         dart, cb = dart + cb - o.max_centre_back_shaping_mm, o.max_centre_back_shaping_mm
     w_side = P(wb - side, 0.0)
@@ -180,16 +222,16 @@ def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part,
     outline = Path(tuple(s for k in ("waist", "side_seam", "armhole", "shoulder", "neckline", "centre_back")
                          for s in edges[k].segments), closed=True)
     side_len = edges["side_seam"].length
-    notches = (_notches_at(edges["armhole"], [_dist_to(edges["armhole"], ab), _dist_to(edges["armhole"], ab) + 8.0],
-                           1.0, o.notch_depth_mm, "armhole_back")
+    at = _dist_to(edges["armhole"], ab)
+    notches = (_notches_at(edges["armhole"], [at, at + o.double_notch_mm], 1.0, o.notch_depth_mm, "armhole_back")
                + _notches_at(edges["side_seam"], [0.5 * side_len], 1.0, o.notch_depth_mm, "side"))
     pts = {"nape": nape, "side_neck": sn, "shoulder": sh, "across_back": ab, "side_top": top, "waist_side": w_side,
            "centre_back_waist": P(cb, 0.0), "scye_centre_back": P(0.0, y_s), "scapular_dart_apex": apex,
            "waist_dart_apex": wd_apex}
     part = Part("back", outline, edges, pts,
                 (Dart("shoulder_dart", legs[0], legs[1], apex), Dart("waist_dart", wd[0], wd[1], wd_apex)),
-                tuple(notches), (P(0.35 * wb, 40.0), P(0.35 * wb, y_s - 30.0)), _label("back", subject, 2, False),
-                P(0.4 * wb, 0.55 * y_s), 2, False,
+                tuple(notches), _grainline(GRAIN_AT["back"] * wb, y_s), _label("back", subject, 2, False),
+                P(LABEL_AT["back"][0] * wb, LABEL_AT["back"][1] * y_s), 2, False,
                 ("back_waist_length", "side_neck_to_waist_back", "neck_width", "shoulder_length", "shoulder_slope",
                  "armscye_depth", "across_back", "bust_back", "bust_front", "bust_girth", "waist_back",
                  "scapular_from_centre_back", "scapular_below_side_neck", "bust_waist_difference_back_centre",
@@ -218,20 +260,21 @@ def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subje
     sdir = P(np.cos(th), -np.sin(th))
     down_in, up_out = P(-np.sin(th), -np.cos(th)), P(np.sin(th), np.cos(th))
     fn = P(0.0, m["front_waist_length"])
-    sn = P(0.5 * m["neck_width"] + o.neck_ease_mm, max(m["side_neck_to_waist_front"], fn[1] + 20.0))
+    sn = P(0.5 * m["neck_width"] + o.neck_ease_mm,
+           max(m["side_neck_to_waist_front"], fn[1] + o.min_front_neck_depth_mm))
     sh = sn + m["shoulder_length"] * sdir
     bx = 0.5 * m["bust_span"]
     reach = m["side_neck_to_bust"]
     if reach <= abs(bx - sn[0]):
         raise BlockError("side_neck_to_bust is shorter than the horizontal distance to the bust point")
     bp = P(bx, sn[1] - np.sqrt(reach ** 2 - (bx - sn[0]) ** 2))
-    if not 0.0 < bx < wf - o.bust_dart_apex_offset_mm - 10.0:
+    if not 0.0 < bx < wf - o.bust_dart_apex_offset_mm - BUST_POINT_MARGIN_MM:
         raise BlockError("the bust point does not lie inside the front bust width")
     # waist suppression
     target = 0.5 * (m["waist_girth"] - m["waist_back"]) + 0.25 * o.waist_ease_mm
     supp = wf - target
     c3, c4 = m["bust_waist_difference_front_side"], m["bust_waist_difference_front_centre"]
-    side, dart = _shares([0.5 * c3, 0.5 * c3 + c4], max(supp, 0.0), [0.35, 0.65])
+    side, dart = _shares([0.5 * c3, 0.5 * c3 + c4], max(supp, 0.0), DEFAULT_FRONT_SHARES)
     w_side = P(wf - side, 0.0)
     wd = (P(bx - 0.5 * dart, 0.0), P(bx + 0.5 * dart, 0.0))
     wd_apex = P(bx, bp[1] - o.front_waist_dart_apex_offset_mm)
@@ -248,7 +291,7 @@ def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subje
     dart_mid = 0.5 * (lower + upper)
     apex = bp + o.bust_dart_apex_offset_mm * unit(dart_mid - bp)
     ac = P(0.5 * m["across_chest"] + o.across_chest_ease_mm, 0.5 * (sh[1] + top[1]))
-    if top[1] >= sh[1] - 20.0:
+    if top[1] >= sh[1] - MIN_ARMHOLE_DEPTH_MM:
         raise BlockError("the front armhole is too shallow: check the bust dart and armscye_depth")
     edges = {
         "waist": Path((Segment.line((0.0, 0.0), w_side),)),
@@ -267,8 +310,8 @@ def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subje
            "side_top": top, "waist_side": w_side, "bust_dart_apex": apex, "waist_dart_apex": wd_apex}
     part = Part("front", outline, edges, pts,
                 (Dart("bust_dart", lower, upper, apex), Dart("waist_dart", wd[0], wd[1], wd_apex)),
-                tuple(notches), (P(0.5 * bx, 40.0), P(0.5 * bx, top[1] - 30.0)), _label("front", subject, 1, True),
-                P(0.5 * wf, 0.5 * top[1]), 1, True,
+                tuple(notches), _grainline(GRAIN_AT["front"] * bx, top[1]), _label("front", subject, 1, True),
+                P(LABEL_AT["front"][0] * wf, LABEL_AT["front"][1] * top[1]), 1, True,
                 ("front_waist_length", "side_neck_to_waist_front", "side_neck_to_bust", "bust_span", "neck_width",
                  "shoulder_length", "shoulder_slope", "across_chest", "bust_front", "bust_back", "bust_girth",
                  "waist_girth", "waist_back", "bust_dart_angle", "bust_waist_difference_front_side",

@@ -89,23 +89,29 @@ def _draw(ax, parts: list[Part], sa: float, square_at: tuple[float, float]) -> N
     ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top")
 
 
-def _figure(w_mm: float, h_mm: float):
+def _figure(w_mm: float, h_mm: float, mm_per_inch: float = 25.4):
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(w_mm / 25.4, h_mm / 25.4))
+    fig = Figure(figsize=(w_mm / mm_per_inch, h_mm / mm_per_inch))
     ax = fig.add_axes((0, 0, 1, 1))
     ax.set_axis_off()
     return fig, ax
 
 
-def write_pdf(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
-    """One page exactly the size of the laid-out block, 1:1."""
+def figure(block: Block, seam_allowance_mm: float = 0.0, mm_per_inch: float = 25.4):
+    """A matplotlib figure of the whole laid-out block; 1:1 on paper with the
+    default ``mm_per_inch`` (larger values draw it smaller, e.g. for a picture)."""
     parts, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
-    fig, ax = _figure(x1 - x0, y1 - y0)
+    fig, ax = _figure(x1 - x0, y1 - y0, mm_per_inch)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     _draw(ax, parts, seam_allowance_mm, (x0 + MARGIN_MM, y0 + MARGIN_MM))
-    fig.savefig(path, format="pdf")
+    return fig
+
+
+def write_pdf(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
+    """One page exactly the size of the laid-out block, 1:1."""
+    figure(block, seam_allowance_mm).savefig(path, format="pdf")
 
 
 def tiles(block: Block, seam_allowance_mm: float = 0.0, page_mm=A4_MM) -> list[tuple[float, float, float, float]]:

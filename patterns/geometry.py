@@ -24,13 +24,6 @@ def unit(v) -> np.ndarray:
     return v / n
 
 
-def rotate(v, angle_rad: float) -> np.ndarray:
-    """Vector (or point about the origin) turned counter-clockwise."""
-    c, s = np.cos(angle_rad), np.sin(angle_rad)
-    v = np.asarray(v, dtype=float)
-    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
-
-
 @dataclass(frozen=True)
 class Segment:
     """A straight line (2 points) or a cubic Bézier curve (4 points)."""
@@ -96,9 +89,6 @@ class Segment:
         n = max(2, int(np.ceil(self.length / step_mm)) + 1)
         return self(np.linspace(0.0, 1.0, n))
 
-    def reversed(self) -> "Segment":
-        return Segment(tuple(self.ctrl[::-1]))
-
 
 @dataclass(frozen=True)
 class Path:
@@ -133,9 +123,6 @@ class Path:
         """Largest distance between one segment's end and the next one's start."""
         segs = list(self.segments) + ([self.segments[0]] if self.closed else [])
         return max((float(np.hypot(*(a.end - b.start))) for a, b in zip(segs[:-1], segs[1:])), default=0.0)
-
-    def reversed(self) -> "Path":
-        return Path(tuple(s.reversed() for s in self.segments[::-1]), self.closed)
 
 
 def smooth_through(points, start_tangent=None, end_tangent=None, tension: float = 1.0 / 3.0) -> list[Segment]:

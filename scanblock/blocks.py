@@ -20,6 +20,16 @@ FORMATS = {
 }
 
 
+#: Largest seam allowance accepted (mm).
+MAX_SEAM_ALLOWANCE_MM = 50.0
+
+
+def check_seam_allowance(mm: float) -> None:
+    """A seam allowance outside 0..MAX_SEAM_ALLOWANCE_MM is a user error."""
+    if not 0.0 <= mm <= MAX_SEAM_ALLOWANCE_MM:
+        raise ParameterError(f"--seam-allowance must be between 0 and {MAX_SEAM_ALLOWANCE_MM:g} mm, got {mm}")
+
+
 def parse_choices(text: str, choices, option: str = "--format") -> list[str]:
     """``"dxf,svg"`` -> ["dxf", "svg"]; names not in ``choices`` are a user error."""
     items = [t.strip().lower() for t in text.split(",") if t.strip()]
@@ -128,8 +138,7 @@ def run_block(source: str, out: str | os.PathLike, formats: list[str], seam_allo
     ``scanblock measure`` JSON file, and write it.  Returns (block, files)."""
     from patterns import BlockError, BlockOptions, draft_block
 
-    if seam_allowance_mm < 0 or seam_allowance_mm > 50:
-        raise ParameterError(f"--seam-allowance must be between 0 and 50 mm, got {seam_allowance_mm}")
+    check_seam_allowance(seam_allowance_mm)
     if str(source).lower().endswith(".json"):
         values, subject = measurement_values(source)
     else:
@@ -158,16 +167,14 @@ def run_all(scan: str, out: str | os.PathLike, seam_allowance_mm: float = 0.0, p
     from landmarks.measurement_files import to_freesewing, to_seamly2d
 
     from .cadfiles import write_cad_files
-    from .pipeline import run_measure, run_sections, write_sections
+    from .pipeline import run_measure, sections_of, write_sections
     from .report import draft_or_warn, write_report
 
-    if seam_allowance_mm < 0 or seam_allowance_mm > 50:
-        raise ParameterError(f"--seam-allowance must be between 0 and 50 mm, got {seam_allowance_mm}")
+    check_seam_allowance(seam_allowance_mm)
     d = Path(out)
-    sec_kw = {k: scan_kwargs[k] for k in ("units", "up", "facing") if k in scan_kwargs}
     res, ms = run_measure(scan, **scan_kwargs)
     block, warnings = draft_or_warn(ms, Path(scan).stem)
-    files = write_sections(run_sections(scan, **sec_kw), d, picture=picture)
+    files = write_sections(sections_of(res), d, picture=picture)
     write_json(d / "landmarks.json", res.to_dict())
     write_text(d / "landmarks.csv", res.to_csv())
     write_json(d / "measurements.json", ms.to_dict())

@@ -10,24 +10,40 @@ from surfacing import FitParams, ScanError, SectionParams
 from . import __version__
 
 
-def _add_scan_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scan", help="scan file: OBJ, PLY, STL, OFF, GLB/GLTF mesh or PLY/XYZ/CSV point cloud")
+def _add_frame_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--units", choices=["mm", "cm", "m", "in"], help="scan units (default: detected from stature)")
     p.add_argument("--up", help="scan axis pointing up, e.g. +z or y (default: detected)")
     p.add_argument("--facing", help="scan axis the subject faces, e.g. -y (default: detected)")
 
 
-def _add_landmark_options(p: argparse.ArgumentParser) -> None:
-    _add_scan_options(p)
+def _add_scan_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scan", help="scan file: OBJ, PLY, STL, OFF, GLB/GLTF mesh or PLY/XYZ/CSV point cloud")
+    _add_frame_options(p)
+
+
+def _add_method_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", help="TOML file overriding method parameters ([neck] tilt_max_deg = 25 ...)")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
                    help="override one method parameter, e.g. --set bust.contour_angle_deg=30")
     p.add_argument("--profile", default="none",
                    help="group corrections: none, study, or a TOML profile file (default %(default)s)")
+
+
+def _add_landmark_options(p: argparse.ArgumentParser) -> None:
+    _add_scan_options(p)
+    _add_method_options(p)
     p.add_argument("--weight", type=float, help="body weight in kg for the BMI (default: from scan volume)")
 
 
+def _landmark_kwargs(args) -> dict:
+    """The scan and method options of a landmark command, as keyword arguments."""
+    return {"units": args.units, "up": args.up, "facing": args.facing, "config": args.config,
+            "overrides": args.set, "profile": args.profile, "weight_kg": args.weight}
+
+
 def _parser() -> argparse.ArgumentParser:
+    from landmarks.validate import DEFAULT_TOLERANCE_MM
+
     ap = argparse.ArgumentParser(
         prog="scanblock",
         description="3D body scan to CAD-ready geometry: B-spline sections, landmarks, measurements, bodice block.",
@@ -57,9 +73,7 @@ def _parser() -> argparse.ArgumentParser:
                        description="Draft the close-fitting bodice block (back and front) from a scan, or from "
                                    "the JSON of scanblock measure, and export it.")
     p.add_argument("scan", metavar="SCAN|MEASUREMENTS.json", help="a scan file or a scanblock measure JSON")
-    p.add_argument("--units", choices=["mm", "cm", "m", "in"], help="scan units (default: detected)")
-    p.add_argument("--up", help="scan axis pointing up (default: detected)")
-    p.add_argument("--facing", help="scan axis the subject faces (default: detected)")
+    _add_frame_options(p)
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--format", default="dxf,step,svg,pdf", help="comma list of dxf, step, svg, pdf (default: all)")
     p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the pieces (default 0: net block)")
@@ -106,12 +120,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask distributed scheduler, e.g. tcp://host:8786")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--units", choices=["mm", "cm", "m", "in"], help="units of every scan (default: detected)")
-    p.add_argument("--up", help="up axis of every scan (default: detected)")
-    p.add_argument("--facing", help="facing axis of every scan (default: detected)")
-    p.add_argument("--config", help="TOML file overriding method parameters")
-    p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE", help="override one parameter")
-    p.add_argument("--profile", default="none", help="group corrections: none, study, or a TOML file")
+    _add_frame_options(p)
+    _add_method_options(p)
     p.add_argument("--block-format", default="dxf,svg",
                    help="bodice block files per scan: comma list of dxf, step, svg, pdf, or none (default %(default)s)")
 
@@ -126,7 +136,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--tolerance", action="append", default=[], metavar="COLUMN=VALUE",
                    help="maximum allowable error of a column, in the files' units (default: its ISO type, "
                         "else --default-tolerance)")
-    p.add_argument("--default-tolerance", type=float, default=4.0, help="mm, for unknown columns (default 4)")
+    p.add_argument("--default-tolerance", type=float, default=DEFAULT_TOLERANCE_MM,
+                   help="mm, for columns that are not catalogue measurements (default %(default)g: ISO heights)")
     p.add_argument("--out", help="folder for validation.md/.csv/.html and Bland-Altman PNGs (default: print)")
     p.add_argument("--no-plots", action="store_true", help="skip the Bland-Altman plots")
 
@@ -156,8 +167,7 @@ def _cmd_run(args) -> int:
     from .blocks import run_all
 
     files, warnings = run_all(args.scan, args.out, args.seam_allowance, picture=not args.no_picture,
-                              units=args.units, up=args.up, facing=args.facing, config=args.config,
-                              overrides=args.set, profile=args.profile, weight_kg=args.weight)
+                              **_landmark_kwargs(args))
     for f in files:
         print(f"wrote {f}")
     for w in warnings:
@@ -185,8 +195,7 @@ def _cmd_landmarks(args) -> int:
     from .pipeline import run_landmarks
     from .output import write_json, write_text
 
-    res = run_landmarks(args.scan, units=args.units, up=args.up, facing=args.facing, config=args.config,
-                        overrides=args.set, profile=args.profile, weight_kg=args.weight)
+    res = run_landmarks(args.scan, **_landmark_kwargs(args))
     data = res.to_dict()
     csv = res.to_csv()
     if args.json:
@@ -205,8 +214,7 @@ def _cmd_landmarks(args) -> int:
 def _cmd_report(args) -> int:
     from .report import run_report
 
-    for f in run_report(args.scan, args.out, units=args.units, up=args.up, facing=args.facing, config=args.config,
-                        overrides=args.set, profile=args.profile, weight_kg=args.weight):
+    for f in run_report(args.scan, args.out, **_landmark_kwargs(args)):
         print(f"wrote {f}")
     return 0
 
@@ -216,8 +224,7 @@ def _cmd_export(args) -> int:
     from .pipeline import run_landmarks
 
     formats = parse_cad_formats(args.format)
-    res = run_landmarks(args.scan, units=args.units, up=args.up, facing=args.facing, config=args.config,
-                        overrides=args.set, profile=args.profile, weight_kg=args.weight)
+    res = run_landmarks(args.scan, **_landmark_kwargs(args))
     for f in write_cad_files(res, args.out, formats, args.frame, args.with_scan):
         print(f"wrote {f}")
     return 0
@@ -231,8 +238,7 @@ def _cmd_measure(args) -> int:
     from .output import write_json, write_text
     from .pipeline import run_measure
 
-    res, ms = run_measure(args.scan, units=args.units, up=args.up, facing=args.facing, config=args.config,
-                          overrides=args.set, profile=args.profile, weight_kg=args.weight)
+    res, ms = run_measure(args.scan, **_landmark_kwargs(args))
     data = ms.to_dict()
     data["landmarks"] = res.to_dict()
     outputs = [(args.json, lambda f: write_json(f, data)), (args.csv, lambda f: write_text(f, ms.to_csv())),
@@ -251,12 +257,12 @@ def _cmd_measure(args) -> int:
 
 def _cmd_batch(args) -> int:
     from .batch import BatchOptions, run_batch
-
     from .blocks import parse_formats
+    from .pipeline import method_setup
 
     fmts = () if args.block_format.strip().lower() == "none" else tuple(parse_formats(args.block_format))
     opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile, fmts)
-    _check_options(opts)
+    method_setup(opts.config, opts.overrides, opts.profile)  # bad parameters fail before any scan
     s = run_batch(args.inputs, args.out, args.workers, args.scheduler, opts, progress=not args.no_progress)
     c = s.to_dict()["counts"]
     print(f"{len(s.scans)} inputs: {c['ok']} done, {c['skipped']} already done, {c['error']} failed "
@@ -265,16 +271,6 @@ def _cmd_batch(args) -> int:
         err = f["error"]
         print(f"failed: {err}" if err.startswith(f["source"]) else f"failed: {f['source']}: {err}")
     return 1 if s.failed else 0
-
-
-def _check_options(opts) -> None:
-    """Reject bad parameters before any scan is processed (one line, exit 2)."""
-    from landmarks import LandmarkParams, load_profile, parse_assignments
-
-    params = LandmarkParams.from_toml(opts.config) if opts.config else LandmarkParams()
-    if opts.overrides:
-        params.with_overrides(parse_assignments(list(opts.overrides)))
-    load_profile(opts.profile)
 
 
 def _cmd_validate(args) -> int:
@@ -312,6 +308,18 @@ def _cmd_info(args) -> int:
     return 0
 
 
+def _cmd_defaults(args) -> int:
+    from landmarks import LandmarkParams
+
+    print(LandmarkParams().to_toml())
+    return 0
+
+
+_COMMANDS = {"sections": _cmd_sections, "run": _cmd_run, "block": _cmd_block, "landmarks": _cmd_landmarks,
+             "measure": _cmd_measure, "export": _cmd_export, "report": _cmd_report, "validate": _cmd_validate,
+             "batch": _cmd_batch, "defaults": _cmd_defaults, "info": _cmd_info}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 on user errors)."""
     ap = _parser()
@@ -320,30 +328,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.print_help()
         return 2
     try:
-        if args.command == "sections":
-            return _cmd_sections(args)
-        if args.command == "run":
-            return _cmd_run(args)
-        if args.command == "block":
-            return _cmd_block(args)
-        if args.command == "landmarks":
-            return _cmd_landmarks(args)
-        if args.command == "measure":
-            return _cmd_measure(args)
-        if args.command == "export":
-            return _cmd_export(args)
-        if args.command == "report":
-            return _cmd_report(args)
-        if args.command == "validate":
-            return _cmd_validate(args)
-        if args.command == "batch":
-            return _cmd_batch(args)
-        if args.command == "defaults":
-            from landmarks import LandmarkParams
-
-            print(LandmarkParams().to_toml())
-            return 0
-        return _cmd_info(args)
+        return _COMMANDS[args.command](args)
     except ScanError as exc:
         msg = " ".join(str(exc).split())
         print(f"scanblock: error: {msg}", file=sys.stderr)

@@ -13,6 +13,8 @@ from surfacing import FitParams, Scan, SectionCurve, SectionParams, body_section
 
 from .output import atomic_write, write_json, write_text
 
+#: Body weights accepted for the BMI (kg).
+WEIGHT_RANGE_KG = (20.0, 300.0)
 #: Version of the JSON files written by scanblock.
 SCHEMA_VERSION = "0.1"
 
@@ -71,6 +73,25 @@ def run_sections(path: str | os.PathLike, units: str | None = None, up: str | No
     return SectionsResult(scan, curves, {"load_frame_s": t1 - t0, "sections_fit_s": t2 - t1})
 
 
+def sections_of(result) -> SectionsResult:
+    """The torso sections of a landmark run (its 2 mm stack, already cut and
+    partly fitted) as a :class:`SectionsResult`, without loading the scan again."""
+    body = result.body
+    curves = [c for c in (body.torso(i) for i in range(len(body.stack))) if c is not None]
+    return SectionsResult(result.scan, curves, {})
+
+
+def method_setup(config: str | None = None, overrides=(), profile: str = "none"):
+    """The method parameters (defaults, a TOML file, ``group.name=value``
+    overrides) and the correction profile; bad ones raise ParameterError."""
+    from landmarks import LandmarkParams, load_profile, parse_assignments
+
+    params = LandmarkParams.from_toml(config) if config else LandmarkParams()
+    if overrides:
+        params = params.with_overrides(parse_assignments(list(overrides)))
+    return params, load_profile(profile)
+
+
 def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | None = None,
                   facing: str | None = None, config: str | None = None, overrides: list[str] = (),
                   profile: str = "none", weight_kg: float | None = None):
@@ -79,15 +100,13 @@ def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | N
     Raises:
         surfacing.ScanError subclasses on user errors (bad parameters included).
     """
-    from landmarks import LandmarkParams, find_landmarks, load_profile, parse_assignments
+    from landmarks import find_landmarks
     from surfacing import ParameterError
 
-    params = LandmarkParams.from_toml(config) if config else LandmarkParams()
-    if overrides:
-        params = params.with_overrides(parse_assignments(list(overrides)))
-    prof = load_profile(profile)
-    if weight_kg is not None and not 20.0 <= weight_kg <= 300.0:
-        raise ParameterError(f"weight must be between 20 and 300 kg, got {weight_kg}")
+    params, prof = method_setup(config, overrides, profile)
+    lo, hi = WEIGHT_RANGE_KG
+    if weight_kg is not None and not lo <= weight_kg <= hi:
+        raise ParameterError(f"weight must be between {lo:g} and {hi:g} kg, got {weight_kg}")
     scan = prepare_scan(path, units=units, up=up, facing=facing)
     return find_landmarks(scan, params, prof, weight_kg)
 

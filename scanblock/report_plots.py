@@ -12,6 +12,8 @@ import numpy as np
 #: View name -> (horizontal axis, its sign on screen, depth axis, its sign towards the viewer):
 #: the front view looks at the subject (her left on the right), the side view from her left.
 VIEWS = {"front": (0, 1.0, 1, -1.0), "side": (1, 1.0, 0, 1.0), "back": (0, -1.0, 1, 1.0)}
+#: Scale of the block picture (1.25 pixels per mm at 100 dpi).
+BLOCK_MM_PER_INCH = 80.0
 CURVE_COLOURS = {"neck_line": "tab:red", "neck_min_girth": "tab:pink", "armscye_left": "tab:green",
                  "armscye_right": "tab:green", "waistline": "tab:blue"}
 
@@ -99,16 +101,9 @@ def write_pictures(result, block, out: Path) -> list[Path]:
     atomic_write(out / "closeups.png", lambda f: fig.savefig(f, format="png"))
     files.append(out / "closeups.png")
     if block is not None:
-        from patterns.drawing import MARGIN_MM, _draw, _frame
+        from patterns.drawing import figure
 
-        parts, x0, y0, x1, y1 = _frame(block, 0.0)
-        fig = Figure(figsize=((x1 - x0) / 80, (y1 - y0) / 80), dpi=100)
-        ax = fig.add_axes((0, 0, 1, 1))
-        ax.set_axis_off()
-        ax.set_xlim(x0, x1)
-        ax.set_ylim(y0, y1)
-        ax.set_aspect("equal")
-        _draw(ax, parts, 0.0, (x0 + MARGIN_MM, y0 + MARGIN_MM))
-        atomic_write(out / "block.png", lambda f: fig.savefig(f, format="png"))
+        fig = figure(block, mm_per_inch=BLOCK_MM_PER_INCH)
+        atomic_write(out / "block.png", lambda f: fig.savefig(f, format="png", dpi=100))
         files.append(out / "block.png")
     return files

@@ -6,14 +6,14 @@ import os
 import re
 from pathlib import Path
 
-from landmarks.validate import bland_altman, read_table, to_csv, to_html, to_markdown, validate
+from landmarks.validate import DEFAULT_TOLERANCE_MM, bland_altman, read_table, to_csv, to_html, to_markdown, validate
 
 from .output import atomic_write, write_text
 
 
 def run_validate(measured: str | os.PathLike, reference: str | os.PathLike, out: str | os.PathLike | None = None,
                  by: str | None = None, id_column: str | None = None, units: str = "mm",
-                 default_tolerance_mm: float = 4.0, tolerances: dict[str, float] | None = None,
+                 default_tolerance_mm: float = DEFAULT_TOLERANCE_MM, tolerances: dict[str, float] | None = None,
                  plots: bool = True) -> tuple[str, list[Path]]:
     """Compare two CSV files and write the report.
 

@@ -28,6 +28,8 @@ class CleaningParams:
         floor_bin_mm: height bins in which flat area is summed.
         unit_guess_range_mm: before the units are known, a cloud's largest
             extent in this range (mm, cm or m) sets the voxel size's units.
+        fallback_voxels_per_extent: when no unit fits, the voxel is the
+            cloud's largest extent divided by this.
     """
 
     stray_area_fraction: float = 0.005
@@ -39,6 +41,7 @@ class CleaningParams:
     floor_normal_z: float = 0.95
     floor_bin_mm: float = 2.0
     unit_guess_range_mm: tuple[float, float] = (1200.0, 2600.0)
+    fallback_voxels_per_extent: float = 150.0
 
 
 @dataclass(frozen=True)
@@ -167,7 +170,7 @@ def _voxel_in_units(points: np.ndarray, params: CleaningParams) -> float:
     for scale in (1.0, 10.0, 1000.0):
         if lo <= extent * scale <= hi:
             return params.cluster_voxel_mm / scale
-    return extent / 150.0
+    return extent / params.fallback_voxels_per_extent
 
 
 def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: CleaningParams,

@@ -26,6 +26,17 @@ from .scan import Scan
 from .sections import SectionParams, horizontal_sections
 
 
+#: A surface needs at least this many sections.
+MIN_SECTIONS = 6
+#: Deviation grid: surface samples per u control point (at least
+#: ``DEVIATION_MIN_AROUND``) and one row per this many mm of height.
+DEVIATION_SAMPLES_PER_CTRL = 8
+DEVIATION_MIN_AROUND = 360
+DEVIATION_ROW_MM = 2.0
+#: Spacing of the sections that tell a surface's own scan points (mm).
+OWN_POINTS_SPACING_MM = 1.0
+
+
 @dataclass(frozen=True)
 class SurfaceParams:
     """Parameters of a lofted surface.
@@ -109,9 +120,9 @@ class BSplineSurface:
         from scipy.spatial import cKDTree
 
         pts = np.asarray(points, dtype=float)
-        nu = int(max(self.ctrl.shape[1] * 8, 360))
+        nu = int(max(self.ctrl.shape[1] * DEVIATION_SAMPLES_PER_CTRL, DEVIATION_MIN_AROUND))
         h = self.z_range[1] - self.z_range[0]
-        nv = int(max(8, abs(h) / 2.0))
+        nv = int(max(8, abs(h) / DEVIATION_ROW_MM))
         uu, vv = np.arange(nu) / nu, np.linspace(0.0, 1.0, nv)
         g = self.grid(uu, vv)
         flat = g.reshape(-1, 3)
@@ -151,8 +162,8 @@ def loft(loops: list[tuple[float, np.ndarray]], params: SurfaceParams = SurfaceP
 
     from .fitting import fit_periodic
 
-    if len(loops) < 6:
-        raise ParameterError("a surface needs at least 6 sections")
+    if len(loops) < MIN_SECTIONS:
+        raise ParameterError(f"a surface needs at least {MIN_SECTIONS} sections")
     k = params.u_ctrl
     fp = replace(fit, min_knots=k, max_knots=k, seam_direction=(0.0, 1.0),
                  noise_factor=fit.noise_factor * params.section_noise_factor)
@@ -190,13 +201,15 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
     """
     from .cleaning import compact
 
-    if not z_hi - z_lo > 6 * params.section_spacing_mm:
+    if not z_hi - z_lo > MIN_SECTIONS * params.section_spacing_mm:
         raise ParameterError(f"the {label} surface range {z_lo:.0f}-{z_hi:.0f} mm is too short")
     v = scan.vertices
     keep = np.ones(len(v), dtype=bool)
     for pl in cut_planes:
         keep &= ((v - np.asarray(pl.origin)) @ np.asarray(pl.normal) <= 0.0) | (v[:, 2] <= cut_from_z)
-    if scan.faces is not None:
+    if keep.all():
+        part = scan
+    elif scan.faces is not None:
         v2, f2, cr = compact(v, scan.faces, keep, scan.face_cross)
         part = replace(scan, vertices=v2, faces=f2, face_cross=cr)
     else:
@@ -217,11 +230,11 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
 def own_points(scan: Scan, z_lo: float, z_hi: float, sections: SectionParams = SectionParams(),
                reach_mm: float = 5.0) -> np.ndarray:
     """The scan points of the torso between two heights: those within
-    ``reach_mm`` of a torso loop of sections 1 mm apart (an arm or a hand beside
+    ``reach_mm`` of a torso loop of sections ``OWN_POINTS_SPACING_MM`` apart (an arm or a hand beside
     the torso is further from every torso loop).  Independent of any fit."""
     from scipy.spatial import cKDTree
 
-    secs = horizontal_sections(scan, z_lo, z_hi, replace(sections, spacing_mm=1.0))
+    secs = horizontal_sections(scan, z_lo, z_hi, replace(sections, spacing_mm=OWN_POINTS_SPACING_MM))
     loops = [np.column_stack([s.torso.points, np.full(len(s.torso.points), s.plane.origin[2])])
              for s in secs if s.torso is not None]
     v = scan.vertices
