@@ -11,17 +11,12 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from bench_sections import sized_runs
+from bench_sections import sized_runs, timed_scan
 from landmarks import find_landmarks
-from surfacing import load_scan, prepare_scan
 
 
 def run_once(path: Path) -> dict[str, float]:
-    t0 = time.perf_counter()
-    raw = load_scan(path)
-    t1 = time.perf_counter()
-    scan = prepare_scan(raw)
-    t2 = time.perf_counter()
+    scan, t0, t1, t2 = timed_scan(path)
     res = find_landmarks(scan)
     t3 = time.perf_counter()
     out = {"load": t1 - t0, "frame": t2 - t1}

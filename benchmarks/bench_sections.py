@@ -62,12 +62,17 @@ def sized_runs(run, doc: str, sizes: str, repeat: int, header=None):
             yield median_runs(run, make_mesh(n, Path(tmp)), args.repeat)
 
 
-def run_once(path: Path) -> dict[str, float]:
+def timed_scan(path: Path):
+    """(canonical scan, start time, time after loading, time after the frame)."""
     t0 = time.perf_counter()
     raw = load_scan(path)
     t1 = time.perf_counter()
     scan = prepare_scan(raw)
-    t2 = time.perf_counter()
+    return scan, t0, t1, time.perf_counter()
+
+
+def run_once(path: Path) -> dict[str, float]:
+    scan, t0, t1, t2 = timed_scan(path)
     _, curves = body_sections(scan, fit=None)
     t3 = time.perf_counter()
     _, curves = body_sections(scan)

@@ -178,13 +178,23 @@ def _label(piece: str, subject: str, qty: int, fold: bool) -> tuple[str, ...]:
             "scanblock close-fitting bodice block")
 
 
-def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part, dict]:
+def _shoulder_directions(m: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(along the shoulder line from the side neck point, its normal down
+    towards the centre, its normal up and out) for the measured shoulder slope."""
     th = np.radians(m["shoulder_slope"])
-    sdir = P(np.cos(th), -np.sin(th))
-    down_in, up_out = P(-np.sin(th), -np.cos(th)), P(np.sin(th), np.cos(th))
+    return P(np.cos(th), -np.sin(th)), P(-np.sin(th), -np.cos(th)), P(np.sin(th), np.cos(th))
+
+
+def _side_neck(m: dict, o: BlockOptions, length_id: str, min_y: float) -> np.ndarray:
+    """The side neck point: half the neck width plus ease out, the side-neck-to-
+    waist length up (at least ``min_y``)."""
+    return P(0.5 * m["neck_width"] + o.neck_ease_mm, max(m[length_id], min_y))
+
+
+def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part, dict]:
+    sdir, down_in, up_out = _shoulder_directions(m)
     nape = P(0.0, m["back_waist_length"])
-    sn = P(0.5 * m["neck_width"] + o.neck_ease_mm,
-           max(m["side_neck_to_waist_back"], nape[1] + o.min_back_neck_rise_mm))
+    sn = _side_neck(m, o, "side_neck_to_waist_back", nape[1] + o.min_back_neck_rise_mm)
     total_sh = m["shoulder_length"] + o.back_shoulder_dart_mm
     sh = sn + total_sh * sdir
     y_s = nape[1] - m["armscye_depth"] - o.armhole_drop_mm
@@ -256,12 +266,9 @@ def _dist_to(path: Path, q) -> float:
 
 
 def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subject: str) -> tuple[Part, dict]:
-    th = np.radians(m["shoulder_slope"])
-    sdir = P(np.cos(th), -np.sin(th))
-    down_in, up_out = P(-np.sin(th), -np.cos(th)), P(np.sin(th), np.cos(th))
+    sdir, down_in, up_out = _shoulder_directions(m)
     fn = P(0.0, m["front_waist_length"])
-    sn = P(0.5 * m["neck_width"] + o.neck_ease_mm,
-           max(m["side_neck_to_waist_front"], fn[1] + o.min_front_neck_depth_mm))
+    sn = _side_neck(m, o, "side_neck_to_waist_front", fn[1] + o.min_front_neck_depth_mm)
     sh = sn + m["shoulder_length"] * sdir
     bx = 0.5 * m["bust_span"]
     reach = m["side_neck_to_bust"]
