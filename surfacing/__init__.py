@@ -31,6 +31,7 @@ from .interop import (
 from .surface import BSplineSurface, SurfaceParams, loft, surface_between
 from .loading import MESH_FORMATS, POINT_FORMATS, RawScan, load_scan
 from .planes import Plane
+from .reconstruct import ReconstructParams, mesh_from_cloud
 from .scan import Scan, ScanParams, prepare_scan
 from .sections import (
     Loop,
@@ -54,4 +55,5 @@ __all__ = [
     "prepare_scan", "slab_points", "slice_mesh", "to_build123d", "to_geomdl",
     "to_occ_curve", "to_occ_edge", "BSplineSurface", "SurfaceParams", "loft", "surface_between",
     "to_build123d_face", "to_cadquery", "to_occ_face", "to_occ_surface",
+    "ReconstructParams", "mesh_from_cloud",
 ]

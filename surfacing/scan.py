@@ -12,6 +12,7 @@ from .cleaning import CleaningParams, CleaningReport, compact, point_spacing, re
 from .errors import EmptyScanError
 from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross
 from .loading import RawScan, load_scan
+from .reconstruct import ReconstructParams, mesh_from_cloud
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,7 @@ class ScanParams:
         crotch_normal_z: a crotch face's normal points down by at least this.
         crotch_fallback: crotch height as a fraction of stature when none is found.
         check_person: reject geometry that is not a standing person.
+        reconstruct: how a point cloud is meshed before it is sectioned.
     """
 
     cleaning: CleaningParams = field(default_factory=CleaningParams)
@@ -36,6 +38,7 @@ class ScanParams:
     crotch_normal_z: float = 0.5
     crotch_fallback: float = 0.47
     check_person: bool = True
+    reconstruct: ReconstructParams = field(default_factory=ReconstructParams)
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,6 +53,8 @@ class Scan:
         source: the file it was read from.
         params: the parameters it was prepared with.
         face_cross: unnormalised canonical face normals (twice the face areas).
+        cloud_points: for a point cloud meshed on loading, its number of points
+            (0 for a scanner mesh).
     """
 
     vertices: np.ndarray
@@ -59,6 +64,7 @@ class Scan:
     source: str = ""
     params: ScanParams = field(default_factory=ScanParams, repr=False)
     face_cross: np.ndarray | None = field(default=None, repr=False)
+    cloud_points: int = 0
 
     @property
     def is_point_cloud(self) -> bool:
@@ -183,6 +189,12 @@ def prepare_scan(
     canon, ccross = canonical(frame)
     if params.check_person:
         check_person(canon, params.frame)
+    n_cloud = 0
+    if f is None and params.reconstruct.enabled:
+        n_cloud = len(canon)
+        canon, f, h = mesh_from_cloud(canon, point_spacing(canon), params.reconstruct)
+        ccross = face_cross(canon, f)
+        notes.append(f"point cloud of {n_cloud} points meshed on a {h:.1f} mm grid ({len(canon)} vertices)")
     report = CleaningReport(
         invalid_vertices=n_bad,
         degenerate_faces=n_deg,
@@ -193,4 +205,4 @@ def prepare_scan(
         notes=tuple(notes),
     )
     return Scan(vertices=canon, faces=f, frame=frame, report=report, source=raw.path, params=params,
-                face_cross=ccross)
+                face_cross=ccross, cloud_points=n_cloud)

@@ -75,7 +75,7 @@ def test_point_cloud_gives_the_same_frame(average_path, tmp_path):
     path = tmp_path / "cloud.xyz"
     np.savetxt(path, pts * 1e-3, fmt="%.6f")
     s = prepare_scan(path)
-    assert s.is_point_cloud and s.frame.units == "m"
+    assert s.cloud_points == len(pts) and not s.is_point_cloud and s.frame.units == "m"
     assert s.stature == pytest.approx(mesh_scan.stature, abs=3.0)
     yaw = np.degrees(np.arctan2(s.frame.rotation[1][0], s.frame.rotation[0][0]))
     yaw0 = np.degrees(np.arctan2(mesh_scan.frame.rotation[1][0], mesh_scan.frame.rotation[0][0]))
