@@ -14,8 +14,8 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
-from .body import Body, points_at
-from .params import BackParams
+from .body import Body, flat_range, points_at, run_order
+from .params import BackParams, ConfidenceParams
 from .results import Landmark
 
 
@@ -28,8 +28,10 @@ def back_line(body: Body, m1: np.ndarray, m2: np.ndarray, p: BackParams) -> Sect
     return body.curve(plane, m2[2] - p.region_margin_mm, m1[2] + p.region_margin_mm)
 
 
-def find_back(body: Body, side: str, lm: dict[str, Landmark], p: BackParams) -> dict[str, Landmark]:
-    """Scapular and back protrusion points of one side."""
+def find_back(body: Body, side: str, lm: dict[str, Landmark], p: BackParams,
+              tol: float = ConfidenceParams.flat_tolerance_mm) -> dict[str, Landmark]:
+    """Scapular and back protrusion points of one side (``tol``: criterion
+    tolerance of the back protrusion's height range, mm)."""
     need = [f"side_neck_{side}", f"shoulder_{side}", "back_waist", f"side_waist_{side}", f"back_mid_axilla_{side}"]
     ids = (f"scapular_{side}", f"back_protrusion_{side}")
     lacking = [k for k in need if k not in lm or not lm[k].found]
@@ -53,7 +55,13 @@ def find_back(body: Body, side: str, lm: dict[str, Landmark], p: BackParams) -> 
     ok = (pts[:, 2] >= m2[2]) & (pts[:, 2] <= m1[2]) if len(pts) else np.zeros(0, bool)
     if ok.any():
         best = pts[ok][np.argmax(pts[ok, 1])]
-        out[ids[1]] = Landmark.at(ids[1], best, "most posterior point of the back line")
+        dense = c.points3d(np.arange(4096) / 4096)
+        band = dense[run_order((dense[:, 2] >= m2[2]) & (dense[:, 2] <= m1[2]) & (dense[:, 1] > c.plane.origin[1]))]
+        span = None
+        if len(band):
+            k = int(np.argmin(np.linalg.norm(band - best, axis=1)))
+            span = flat_range(band[:, 2], band[:, 1], k, tol)
+        out[ids[1]] = Landmark.at(ids[1], best, "most posterior point of the back line", height_range=span)
     else:
         u = np.linspace(0, 1, 2000, endpoint=False)
         pts = c.points3d(u)

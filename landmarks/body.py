@@ -94,6 +94,30 @@ class Body:
         return None if t is None else self.fit_loop(plane, t.points)
 
 
+def run_order(sel: np.ndarray) -> np.ndarray:
+    """Indices of the selected samples of a closed curve, in order along it
+    and starting after an unselected one (so a run across u = 0 stays whole)."""
+    n = len(sel)
+    off = np.flatnonzero(~sel)
+    order = np.roll(np.arange(n), -int(off[0])) if len(off) else np.arange(n)
+    return order[sel[order]]
+
+
+def flat_range(z: np.ndarray, score: np.ndarray, k: int, tol: float) -> tuple[float, float]:
+    """Heights of the contiguous run of samples about ``k`` (the optimum of
+    ``score``, samples in order along a curve) whose score is within ``tol``
+    of ``score[k]``."""
+    ok = np.asarray(score) >= score[k] - tol
+    lo = k
+    while lo > 0 and ok[lo - 1]:
+        lo -= 1
+    hi = k
+    while hi < len(ok) - 1 and ok[hi + 1]:
+        hi += 1
+    seg = np.asarray(z)[lo:hi + 1]
+    return float(seg.min()), float(seg.max())
+
+
 def points_at(curve: SectionCurve, axis: int, value: float) -> np.ndarray:
     """Parameters where the world coordinate ``axis`` of a section curve equals ``value``."""
     pl = curve.plane

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .body import Body, extreme
-from .params import BustParams
+from .body import Body, extreme, flat_range
+from .params import BustParams, ConfidenceParams
 from .results import Landmark
 
 
@@ -42,9 +42,9 @@ def _prominent(c, d: np.ndarray, sgn: float, x_limit: float | None) -> np.ndarra
 
 
 def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
-              axilla_x: float | None = None) -> Landmark:
+              axilla_x: float | None = None, tol: float = ConfidenceParams.flat_tolerance_mm) -> Landmark:
     """The bust point of one side (medial of the temporary axilla ``axilla_x``
-    when it is known)."""
+    when it is known; ``tol``: criterion tolerance of its height range, mm)."""
     sgn = 1.0 if side == "left" else -1.0
     a = np.radians(p.contour_angle_deg)
     d = np.array([sgn * np.sin(a), -np.cos(a), 0.0])
@@ -62,13 +62,15 @@ def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
         return Landmark.missing(lid, "no bust sections below the axilla")
     vals = np.array([r[1] for r in rows])
     k = int(np.argmax(vals))
+    span = flat_range(np.array([r[0] for r in rows]), vals, k, tol)
     if k in (0, len(rows) - 1):
         return Landmark.at(lid, rows[k][2], f"most prominent point along the {p.contour_angle_deg:g} deg contour normal",
-                           ("the bust maximum is at the edge of the search band",))
+                           ("the bust maximum is at the edge of the search band",), span)
     v0, v1, v2 = vals[k - 1:k + 2]
     den = v0 - 2 * v1 + v2
     t = 0.5 * (v0 - v2) / den if den < 0 else 0.0
     q0, q1, q2 = rows[k - 1][2], rows[k][2], rows[k + 1][2]
     # quadratic interpolation of the point itself through the three sections
     pt = q1 + 0.5 * t * (q2 - q0) + 0.5 * t * t * (q2 - 2 * q1 + q0)
-    return Landmark.at(lid, pt, f"most prominent point along the {p.contour_angle_deg:g} deg contour normal")
+    return Landmark.at(lid, pt, f"most prominent point along the {p.contour_angle_deg:g} deg contour normal",
+                       height_range=span)

@@ -35,8 +35,8 @@ import numpy as np
 
 from surfacing import ClosedCurve, Plane, SectionCurve
 
-from .body import Body, extreme, hull_edges, midline_points, points_at
-from .params import NeckParams
+from .body import Body, extreme, flat_range, hull_edges, midline_points, points_at, run_order
+from .params import ConfidenceParams, NeckParams
 from .results import Landmark
 
 
@@ -70,28 +70,32 @@ def _local_max_y(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckPara
     return pts[ok][np.argmax(pts[ok, 1])] if ok.any() else None
 
 
-def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams) -> np.ndarray | None:
+def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams,
+               tol: float) -> tuple[np.ndarray, tuple[float, float]] | None:
     """Deepest point of the front profile's hollow below the neck: the point of
     the sagittal curve furthest inside the convex hull of the front profile
-    within the height window (a chin-to-chest chord bridges the hollow)."""
+    within the height window (a chin-to-chest chord bridges the hollow), and
+    the heights where the depth is within ``tol`` of it."""
     u = np.arange(4096) / 4096
     pts = sag.points3d(u)
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
     sel = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < y_centre)
     if sel.sum() < 5:
         return None
-    q = pts[sel][:, 1:]  # (y, z)
+    w = pts[run_order(sel)]
+    q = w[:, 1:]  # (y, z)
     # depth of each point inside the hull's front-facing edges (normals toward -y)
     best, depth = None, p.min_recess_mm
     for nrm, off, _ in hull_edges(q, (-1.0, 0.0), 0.0):
         d = -(q @ nrm + off)
         k = int(np.argmax(d))
         if d[k] > depth:
-            best, depth = pts[sel][k], d[k]
+            best, depth = (w[k], flat_range(w[:, 2], d, k, tol)), d[k]
     return best
 
 
-def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> NeckResult:
+def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
+              tol: float = ConfidenceParams.flat_tolerance_mm) -> NeckResult:
     """Find back neck, front neck and side neck points and the neck line.
 
     Args:
@@ -99,6 +103,7 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
         p: neck parameters.
         deviation: girth deviation for the back neck point (defaults to
             ``p.girth_deviation``; group corrections pass the thin group's).
+        tol: criterion tolerance of the reported height ranges, mm.
     """
     dev = p.girth_deviation if deviation is None else deviation
     ids = ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
@@ -148,19 +153,21 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None) -> Neck
     if f0 is None:
         f0 = extreme(best, (0.0, -1.0, 0.0))
     sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - p.profile_region_mm[0], f0[2] + p.profile_region_mm[1])
-    front = None
+    front, span = None, None
     if sag is not None:
         if p.front_recess == "local_max":
             front = _local_max_y(sag, f0, float(cen[1]), p)
         if front is None:
-            front = _innermost(sag, f0, float(cen[1]), p)
+            hit = _innermost(sag, f0, float(cen[1]), p, tol)
+            front, span = (None, None) if hit is None else hit
     if front is None:
         out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",
                                         ("no recess found on the sagittal profile",))
         front = f0
     else:
         out["front_neck"] = Landmark.at("front_neck", front,
-                                        "innermost point of the sagittal profile below the minimum neck girth")
+                                        "innermost point of the sagittal profile below the minimum neck girth",
+                                        height_range=span)
     # step 5-6: neck line and side neck points
     neck_line = None
     try:

@@ -281,6 +281,22 @@ class MeasureParams:
 
 
 @dataclass(frozen=True)
+class ConfidenceParams:
+    """How landmark confidence is reported.
+
+    Attributes:
+        flat_tolerance_mm: a landmark's height range spans the heights where
+            its criterion (hollow depth, prominence) is within this of the optimum.
+    """
+
+    flat_tolerance_mm: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not self.flat_tolerance_mm > 0:
+            raise ParameterError(f"confidence.flat_tolerance_mm must be positive, got {self.flat_tolerance_mm}")
+
+
+@dataclass(frozen=True)
 class LandmarkParams:
     """All parameters of the landmark method."""
 
@@ -292,6 +308,7 @@ class LandmarkParams:
     back: BackParams = field(default_factory=BackParams)
     shape: ShapeParams = field(default_factory=ShapeParams)
     measure: MeasureParams = field(default_factory=MeasureParams)
+    confidence: ConfidenceParams = field(default_factory=ConfidenceParams)
 
     def to_dict(self) -> dict:
         """Nested plain dict (tuples as lists)."""

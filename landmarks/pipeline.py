@@ -57,7 +57,8 @@ class LandmarkResult:
             "landmarks_canonical_mm": {k: list(l.position) for k, l in found.items()},
             "missing": {k: l.missing_reason for k, l in self.landmarks.items() if not l.found},
             "details": {k: {"method": l.method, "warnings": list(l.warnings),
-                            "uncorrected_canonical_mm": None if l.uncorrected is None else list(l.uncorrected)}
+                            "uncorrected_canonical_mm": None if l.uncorrected is None else list(l.uncorrected),
+                            "height_range_canonical_mm": None if l.height_range is None else list(l.height_range)}
                         for k, l in self.landmarks.items()},
             "shape": self.factors.to_dict(),
             "profile": self.profile,
@@ -103,7 +104,8 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     body = Body(scan, replace(sections, spacing_mm=params.stack.spacing_mm), fit)
     lm: dict[str, Landmark] = {}
     curves: dict[str, SectionCurve] = {}
-    neck = find_neck(body, params.neck)
+    tol = params.confidence.flat_tolerance_mm
+    neck = find_neck(body, params.neck, tol=tol)
     lm.update(neck.landmarks)
     for name, c in (("neck_min_girth", neck.min_girth_curve), ("neck_line", neck.neck_line)):
         if c is not None:
@@ -121,16 +123,16 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
             ax_x[side] = float(r.temporary_axilla[0])
     t["armscye"] = time.perf_counter()
     axilla_z = float(np.mean(ax_z)) if ax_z else params.armscye.fallback_axilla_fraction * scan.stature
-    w = find_waist(body, axilla_z, params.waist)
+    w = find_waist(body, axilla_z, params.waist, tol)
     lm.update(w.landmarks)
     if w.waistline is not None:
         curves["waistline"] = w.waistline
     t["waist"] = time.perf_counter()
     for side in ("left", "right"):
-        lm[f"bust_{side}"] = find_bust(body, axilla_z, side, params.bust, ax_x[side])
+        lm[f"bust_{side}"] = find_bust(body, axilla_z, side, params.bust, ax_x[side], tol)
     t["bust"] = time.perf_counter()
     for side in ("left", "right"):
-        lm.update(find_back(body, side, lm, params.back))
+        lm.update(find_back(body, side, lm, params.back, tol))
     t["back"] = time.perf_counter()
     factors = shape_factors(body, lm, params.shape, weight_kg)
     t["shape"] = time.perf_counter()
@@ -140,7 +142,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         if r.parameter is None:
             continue
         p2 = params.with_overrides({r.parameter: r.value})
-        again = find_neck(body, p2.neck, p2.neck.girth_deviation).landmarks if r.parameter.startswith("neck.") else {}
+        again = find_neck(body, p2.neck, p2.neck.girth_deviation, tol).landmarks if r.parameter.startswith("neck.") else {}
         for k in r.landmarks:
             if k in again and again[k].found and lm[k].found:
                 new, old = np.asarray(again[k].position), np.asarray(lm[k].position)

@@ -33,6 +33,11 @@ class Landmark:
         uncorrected: the position before any group correction.
         warnings: anything a user should know about this point.
         missing_reason: why the landmark is missing (position None).
+        height_range: (low, high) canonical heights, mm, over which the
+            landmark's criterion (the depth of a hollow, a prominence) stays
+            within ``confidence.flat_tolerance_mm`` of its optimum: how sharply
+            the definition pins the height down on this body (before any group
+            correction).  None where the criterion is not a hollow or a prominence.
     """
 
     id: str
@@ -41,6 +46,7 @@ class Landmark:
     uncorrected: tuple[float, float, float] | None = None
     warnings: tuple[str, ...] = ()
     missing_reason: str = ""
+    height_range: tuple[float, float] | None = None
 
     @property
     def found(self) -> bool:
@@ -48,10 +54,12 @@ class Landmark:
         return self.position is not None
 
     @classmethod
-    def at(cls, lid: str, point, method: str, warnings: tuple[str, ...] = ()) -> "Landmark":
+    def at(cls, lid: str, point, method: str, warnings: tuple[str, ...] = (),
+           height_range: tuple[float, float] | None = None) -> "Landmark":
         """A found landmark at ``point`` (uncorrected = position)."""
         p = tuple(float(x) for x in np.asarray(point, dtype=float)[:3])
-        return cls(lid, p, method, p, warnings)
+        hr = None if height_range is None else (float(min(height_range[0], p[2])), float(max(height_range[1], p[2])))
+        return cls(lid, p, method, p, warnings, height_range=hr)
 
     @classmethod
     def missing(cls, lid: str, reason: str) -> "Landmark":

@@ -24,8 +24,8 @@ import numpy as np
 
 from surfacing import OpenCurve, SectionCurve
 
-from .body import Body, hull_edges, midline_points, points_at
-from .params import WaistParams
+from .body import Body, flat_range, hull_edges, midline_points, points_at
+from .params import ConfidenceParams, WaistParams
 from .results import Landmark
 
 
@@ -66,10 +66,11 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
     return out, c
 
 
-def _deepest_below_back_plane(prof: OpenCurve, min_cos: float) -> np.ndarray | None:
-    """The point of the back profile (y, z) deepest inside the back plane: the
+def _deepest_below_back_plane(prof: OpenCurve, min_cos: float,
+                              tol: float) -> tuple[np.ndarray, tuple[float, float]] | None:
+    """The point of the back profile (y, z) deepest inside the back plane (the
     longest back-facing convex hull edge, resting on buttocks and shoulder
-    blades."""
+    blades), and the heights where the depth is within ``tol`` of it."""
     q = prof(np.linspace(0.0, 1.0, 2000))
     # the back plane: the longest hull edge facing backwards (+y)
     edges = hull_edges(q, (1.0, 0.0), min_cos)
@@ -82,11 +83,13 @@ def _deepest_below_back_plane(prof: OpenCurve, min_cos: float) -> np.ndarray | N
         return None
     d = np.where(inside, -(q @ nrm + off), -np.inf)
     k = int(np.argmax(d))
-    return q[k] if d[k] > 0 else None
+    return (q[k], flat_range(q[:, 1], d, k, tol)) if d[k] > 0 else None
 
 
-def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
-    """Find back, front and side waist points between the axilla and the crotch."""
+def find_waist(body: Body, axilla_z: float, p: WaistParams,
+               tol: float = ConfidenceParams.flat_tolerance_mm) -> WaistResult:
+    """Find back, front and side waist points between the axilla and the crotch
+    (``tol``: criterion tolerance of the back waist's height range, mm)."""
     lo = body.scan.crotch_height + p.range_margin_mm
     hi = axilla_z - p.range_margin_mm
     zs, ys = [], []
@@ -103,9 +106,10 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
         return _missing("too few waist sections cross the mid-sagittal plane")
     prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)
     warn: tuple[str, ...] = ()
-    pt = _deepest_below_back_plane(prof, p.back_plane_min_cos) if p.recess == "back_plane" else None
-    if pt is not None:
-        y_b, z_b = pt
+    hit = _deepest_below_back_plane(prof, p.back_plane_min_cos, tol) if p.recess == "back_plane" else None
+    span = None
+    if hit is not None:
+        (y_b, z_b), span = hit
         method = "deepest point of the back centre profile below the back plane"
     else:
         _, minima = prof.extremes_along([1.0, 0.0])
@@ -120,7 +124,7 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams) -> WaistResult:
             method = "least posterior point of the back centre profile (no hollow)"
             warn = ("the back profile has no hollow between axilla and crotch",)
     lm, line = waist_at(body, float(z_b), p)
-    lm["back_waist"] = Landmark.at("back_waist", (0.0 + p.midline_x_mm, y_b, z_b), method, warn)
+    lm["back_waist"] = Landmark.at("back_waist", (0.0 + p.midline_x_mm, y_b, z_b), method, warn, span)
     for k in ("front_waist", "side_waist_left", "side_waist_right"):
         lm.setdefault(k, Landmark.missing(k, "no waist section at the back waist height"))
     return WaistResult(lm, line, prof)
