@@ -15,6 +15,7 @@ and the fold.  Scapular and back protrusion points have no anatomical truth.
 
     python examples/make_test_bodies.py --out /tmp/scanblock_bodies   # needs anny + torch
     python benchmarks/accuracy.py --bodies /tmp/scanblock_bodies [--profile none] [--out report.md]
+        [--calibrate-cv]   # heights corrected by profiles calibrated on the other bodies
 """
 
 from __future__ import annotations
@@ -69,11 +70,13 @@ def run(bodies_dir: Path, profile: str) -> list[dict]:
         th = truth_heights(tc)
         found = {k: l.found for k, l in res.landmarks.items()}
         alg = {k: np.asarray(l.position) for k, l in res.landmarks.items() if l.found}
+        ranges = {k: l.height_range for k, l in res.landmarks.items() if l.height_range is not None}
         groups = dict(b.get("groups", {}))
         groups["input"] = "point cloud" if "point" in str(b.get("kind", "")) else "mesh"
         rows.append({"name": b["name"], "groups": groups, "kind": b.get("kind", ""),
-                     "corruption": b.get("corruption"), "found": found, "alg": alg, "truth": tc,
-                     "truth_z": th, "seconds": dt, "bmi_group": res.factors.groups.get("bmi")})
+                     "corruption": b.get("corruption"), "found": found, "alg": alg, "ranges": ranges, "truth": tc,
+                     "truth_z": th, "seconds": dt, "bmi_group": res.factors.groups.get("bmi"),
+                     "alg_groups": dict(res.factors.groups)})
     return rows
 
 
@@ -123,6 +126,16 @@ def report(rows: list[dict], profile: str) -> str:
             continue
         for f in (None, *FACTORS):
             lines += height_table(ok, lid, f)
+    lines += ["", "## Height ranges: how often the reference lies where the criterion is flat", "",
+              "Each hollow or prominence landmark reports the heights where its criterion is within "
+              "`confidence.flat_tolerance_mm` of the optimum.", "",
+              "| landmark | n | reference inside | median width | max width |", "| --- | --- | --- | --- | --- |"]
+    for lid in LANDMARK_IDS:
+        pairs = [(r["ranges"][lid], r["truth_z"][lid]) for r in ok if lid in r["ranges"] and lid in r["truth_z"]]
+        if pairs:
+            inside = sum(lo <= z <= hi for (lo, hi), z in pairs)
+            widths = [hi - lo for (lo, hi), _ in pairs]
+            lines.append(f"| {lid} | {len(pairs)} | {inside} | {np.median(widths):.1f} | {max(widths):.1f} |")
     lines += ["", "## 3D error, mm (reference points with an anatomical truth)", "",
               "| landmark | input | n | mean | p95 | max |", "| --- | --- | --- | --- | --- | --- |"]
     for lid in LANDMARK_IDS:
@@ -134,14 +147,36 @@ def report(rows: list[dict], profile: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def cross_validated(rows: list[dict]) -> list[dict]:
+    """Each body's heights corrected by a profile calibrated on the others
+    (:func:`landmarks.calibrate.calibrate`), every variant of its base body left
+    out: how a calibration profile performs on bodies it has not seen."""
+    from landmarks.calibrate import Sample, apply_heights, calibrate
+
+    ok = [r for r in rows if "error" not in r]
+    base = [r["name"].split("__")[0] for r in ok]
+    samples = [Sample(r["name"], r["alg_groups"], {k: float(v[2]) for k, v in r["alg"].items()}, r["truth_z"])
+               for r in ok]
+    out = []
+    for i, r in enumerate(ok):
+        prof = calibrate([s for s, b in zip(samples, base) if b != base[i]])
+        z = apply_heights(prof, r["alg_groups"], samples[i].measured)
+        out.append({**r, "alg": {k: np.array([v[0], v[1], z[k]]) for k, v in r["alg"].items()}})
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bodies", default="/tmp/scanblock_bodies")
     ap.add_argument("--profile", default="none")
     ap.add_argument("--out", help="also write the report here")
+    ap.add_argument("--calibrate-cv", action="store_true",
+                    help="report heights corrected by leave-one-body-out calibration profiles")
     args = ap.parse_args()
     rows = run(Path(args.bodies), args.profile)
-    text = report(rows, args.profile)
+    if args.calibrate_cv:
+        rows = cross_validated(rows)
+    text = report(rows, args.profile + (" + leave-one-body-out calibration" if args.calibrate_cv else ""))
     print(text)
     if args.out:
         Path(args.out).write_text(text)

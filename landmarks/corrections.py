@@ -2,7 +2,7 @@
 
 A profile is a list of ``[[correction]]`` tables, each applying to the
 landmarks it lists when the body falls in ``group`` of ``factor`` ("bmi",
-"neck", "shoulder", "upper_body"), either as an ``offset_mm`` added to the
+"neck", "shoulder", "upper_body"; or "all", every body), either as an ``offset_mm`` added to the
 position or as a ``parameter`` of the method set to ``value`` before the
 landmark is found again.  ``study`` (the published corrections) and ``none``
 ship with scanblock; a user passes a file of their own for their scanner.
@@ -19,7 +19,7 @@ from surfacing import ParameterError
 
 from .results import Correction, Landmark, ShapeFactors
 
-_FACTORS = ("bmi", "neck", "shoulder", "upper_body")
+_FACTORS = ("all", "bmi", "neck", "shoulder", "upper_body")  # "all" (group "all"): every body
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ def load_profile(name_or_path: str) -> Profile:
 
 def active_rules(profile: Profile, factors: ShapeFactors) -> list[CorrectionRule]:
     """The rules whose group the body falls in."""
-    return [r for r in profile.rules if factors.groups.get(r.factor) == r.group]
+    return [r for r in profile.rules if r.factor == "all" or factors.groups.get(r.factor) == r.group]
 
 
 def apply_offsets(lm: dict[str, Landmark], rules: list[CorrectionRule]) -> tuple[dict[str, Landmark], list[Correction]]:

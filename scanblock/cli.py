@@ -125,6 +125,23 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--block-format", default="dxf,svg",
                    help="bodice block files per scan: comma list of dxf, step, svg, pdf, or none (default %(default)s)")
 
+    p = sub.add_parser("calibrate", help="a correction profile for your scanner from reference landmark heights",
+                       description="Compare landmark files (scanblock landmarks/batch output) with reference heights "
+                                   "and write a profile of the significant per-group offsets, as the study derived "
+                                   "its corrections; pass it to --profile.")
+    p.add_argument("inputs", nargs="+", help="landmark JSON files or folders of them")
+    p.add_argument("--reference", required=True,
+                   help="CSV, one row per subject (ID: the scan file's stem), one column per landmark ID "
+                        "holding its height above the floor")
+    p.add_argument("--out", required=True, help="the profile TOML to write")
+    p.add_argument("--id", dest="id_column", help="subject ID column (default: the first column)")
+    p.add_argument("--units", choices=["mm", "cm", "m", "in"], default="mm", help="units of the reference heights")
+    p.add_argument("--name", help="profile name (default: the output file's stem)")
+    p.add_argument("--max-p", type=float, default=0.05,
+                   help="keep an offset only where the paired t-test p is below this (default %(default)g)")
+    p.add_argument("--min-group", type=int, default=3,
+                   help="bodies a group needs for an offset of its own (default %(default)d)")
+
     p = sub.add_parser("validate", help="compare measurements with reference data (study Tables 5-10, ISO 20685-1)",
                        description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
                                    "95 % CI and whether it lies inside the ISO 20685-1 maximum allowable error.")
@@ -295,6 +312,18 @@ def _cmd_validate(args) -> int:
     return 0
 
 
+def _cmd_calibrate(args) -> int:
+    from landmarks.calibrate import CalibrationParams
+
+    from .calibration import run_calibrate
+
+    md = run_calibrate(args.inputs, args.reference, args.out, args.id_column, args.units, args.name,
+                       CalibrationParams(min_group_n=args.min_group, max_p=args.max_p))
+    print(md, end="")
+    print(f"wrote {args.out}")
+    return 0
+
+
 def _cmd_info(args) -> int:
     import json
 
@@ -317,7 +346,7 @@ def _cmd_defaults(args) -> int:
 
 _COMMANDS = {"sections": _cmd_sections, "run": _cmd_run, "block": _cmd_block, "landmarks": _cmd_landmarks,
              "measure": _cmd_measure, "export": _cmd_export, "report": _cmd_report, "validate": _cmd_validate,
-             "batch": _cmd_batch, "defaults": _cmd_defaults, "info": _cmd_info}
+             "calibrate": _cmd_calibrate, "batch": _cmd_batch, "defaults": _cmd_defaults, "info": _cmd_info}
 
 
 def main(argv: list[str] | None = None) -> int:

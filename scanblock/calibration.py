@@ -1,0 +1,102 @@
+"""``scanblock calibrate``: a correction profile for your scanner from landmark
+files and reference heights (your measurers' or a survey's)."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from landmarks.calibrate import CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml
+from landmarks.results import LANDMARK_IDS
+from landmarks.validate import UNIT_MM, read_table
+from surfacing import ParameterError, ScanNotFoundError
+
+from .output import write_text
+
+
+def landmark_files(inputs: list[str | os.PathLike]) -> list[Path]:
+    """Landmark JSON files: the files given, and every ``landmarks.json`` or
+    ``*.json`` landmark file under the folders given (``scanblock batch`` output)."""
+    out: list[Path] = []
+    for i in inputs:
+        p = Path(i)
+        if p.is_dir():
+            out += sorted(q for q in p.rglob("*.json") if q.name != "summary.json")
+        elif p.is_file():
+            out.append(p)
+        else:
+            raise ScanNotFoundError(f"{p}: no such file or folder")
+    return out
+
+
+def read_sample(path: Path, ids: set[str]) -> Sample | None:
+    """The uncorrected heights and groups of a landmark JSON, named by the first
+    of its scan's stem, its own stem and its folder that is a reference ID
+    (None when the file is no landmark file or has no reference)."""
+    try:
+        d = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ParameterError(f"{path}: not a JSON file ({exc})") from exc
+    if not str(d.get("schema", "")).startswith("scanblock.landmarks/"):
+        return None
+    names = [Path(str(d.get("source", ""))).stem, path.stem, path.parent.name]
+    name = next((n for n in names if n in ids), None)
+    if name is None:
+        return None
+    z = {k: float(v["uncorrected_canonical_mm"][2]) for k, v in d.get("details", {}).items()
+         if v.get("uncorrected_canonical_mm") is not None}
+    return Sample(name, dict(d.get("shape", {}).get("groups", {})), z, {})
+
+
+def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike, out: str | os.PathLike,
+                  id_column: str | None = None, units: str = "mm", name: str | None = None,
+                  params: CalibrationParams = CalibrationParams()) -> str:
+    """Calibrate a profile and write it as TOML.
+
+    Args:
+        inputs: landmark JSON files or folders of them.
+        reference: CSV, one row per subject (IDs: scan file stems), one column
+            per landmark ID with its reference height above the floor.
+        out: the profile file to write.
+        id_column, units: of the CSV.
+        name: the profile's name (default: the output file's stem).
+        params: calibration thresholds.
+
+    Returns:
+        A Markdown summary: the rules and each landmark's differences before
+        and after (in-sample).
+    """
+    table = read_table(reference, id_column)
+    scale = UNIT_MM[units]
+    cols = [c for c in table.columns if c in LANDMARK_IDS]
+    if not cols:
+        raise ParameterError(f"{reference}: no landmark columns (expected IDs such as back_neck, bust_left)")
+    samples = []
+    for f in landmark_files(inputs):
+        s = read_sample(f, set(table.values))
+        if s is not None:
+            ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}
+            samples.append(Sample(s.name, s.groups, s.measured, ref))
+    if len(samples) < params.min_group_n:
+        raise ParameterError(f"only {len(samples)} landmark files match subjects of {reference}; "
+                             f"calibration needs at least {params.min_group_n}")
+    prof = calibrate(samples, cols, params, name or Path(out).stem,
+                     f"calibrated on {len(samples)} subjects against {Path(reference).name}")
+    write_text(out, profile_to_toml(prof))
+    lines = [f"# Calibration profile {prof.name!r} ({len(samples)} subjects)", "",
+             "| landmark | n | mean dif before | SD before | rules | mean dif after | SD after |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for lid in cols:
+        rows = [s for s in samples if s.measured.get(lid) is not None and s.reference.get(lid) is not None]
+        if not rows:
+            continue
+        d0 = np.array([s.measured[lid] - s.reference[lid] for s in rows])
+        d1 = np.array([apply_heights(prof, s.groups, s.measured)[lid] - s.reference[lid] for s in rows])
+        rules = ", ".join(f"{r.factor}={r.group} {r.offset_mm[2]:+.1f}" for r in prof.rules if lid in r.landmarks)
+        sd = (lambda x: f"{np.std(x, ddof=1):.1f}" if len(x) > 1 else "-")
+        lines.append(f"| {lid} | {len(rows)} | {d0.mean():+.1f} | {sd(d0)} | {rules or 'none'} | "
+                     f"{d1.mean():+.1f} | {sd(d1)} |")
+    return "\n".join(lines) + "\n"
