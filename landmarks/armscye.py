@@ -13,8 +13,14 @@
   the torso; nor more than ``axilla_below_temporary_mm`` below it, where noise
   or a scanner hole lets the plane run on down the torso side).
 * Front / back axilla folds: transverse lines across the armscye curve every
-  2 mm upward from the axilla; where a line is less than 0.8 mm longer than
-  the one below, its front and back ends.
+  2 mm upward from the axilla.  The study takes the front and back ends of the
+  first line less than 0.8 mm longer than the one below (``fold_mode =
+  "width"``).  Chosen here by default (``"ends"``): each end is followed on its
+  own, and the front (back) fold is the first front (back) end that moves
+  forward (backward) by less than half of 0.8 mm; the front fold of a body is
+  lower than its back fold, and one line cannot have both.  Either way the
+  growth must stay small on ``fold_confirm_steps`` (2) lines in a row, so a
+  dent or a scanner hole just above the armpit does not end the search.
 * Front / back mid-axilla points: on the armscye curve at half the height
   between the shoulder point and the front / back fold.
 
@@ -151,6 +157,57 @@ def _lowest_near(arm: SectionCurve, ax0: np.ndarray, sgn: float, medial_mm: floa
     return q[int(np.argmin(q[:, 2]))]
 
 
+def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
+           p: ArmscyeParams) -> tuple[np.ndarray, np.ndarray] | None:
+    """Front and back fold points on the transverse lines upward from the axilla.
+    The growth from one line to the next is taken at their mid height and
+    interpolated linearly to the height where it falls to the limit, so the
+    folds are not tied to the 2 mm line spacing."""
+    zs, ends = [], []
+    z = z_axilla + p.fold_min_rise_mm
+    while z < z_shoulder:
+        us = points_at(arm, 2, z)
+        if len(us) >= 2:
+            pts = arm.points3d(us)
+            zs.append(z)
+            ends.append((pts[np.argmin(pts[:, 1]), 1], pts[np.argmax(pts[:, 1]), 1]))
+        z += p.fold_step_mm
+    if len(zs) < 2:
+        return None
+    zs = np.array(zs)
+    f, b = np.array(ends).T
+    n = p.fold_confirm_steps
+
+    def settled_at(growth: np.ndarray, limit: float) -> float | None:
+        small = growth < limit
+        mid = 0.5 * (zs[:-1] + zs[1:])
+        for i in range(len(small) - n + 1):
+            if small[i:i + n].all():
+                if i == 0:
+                    return float(mid[0])
+                t = (growth[i - 1] - limit) / (growth[i - 1] - growth[i])
+                return float(mid[i - 1] + t * (mid[i] - mid[i - 1]))
+        return None
+
+    def end_at(zf: float, pick) -> np.ndarray | None:
+        us = points_at(arm, 2, zf)
+        if len(us) < 2:
+            return None
+        pts = arm.points3d(us)
+        return pts[pick(pts[:, 1])]
+
+    if p.fold_mode == "width":
+        zf = settled_at(np.diff(b - f), p.fold_threshold_mm)
+        zb = zf
+    else:
+        zf = settled_at(-np.diff(f), 0.5 * p.fold_threshold_mm)   # the front end moves to -y
+        zb = settled_at(np.diff(b), 0.5 * p.fold_threshold_mm)    # the back end moves to +y
+    if zf is None or zb is None:
+        return None
+    front, back = end_at(zf, np.argmin), end_at(zb, np.argmax)
+    return None if front is None or back is None else (front, back)
+
+
 def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     """Find the shoulder, axilla, fold and mid-axilla points of one side."""
     sgn = 1.0 if side == "left" else -1.0
@@ -183,28 +240,15 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
                                             note + ("the armscye section is not a closed ring below the armpit",))
     else:
         out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
-    # transverse lines upward from the axilla
-    fold = None
-    prev = None
-    z = axilla[2] + p.fold_min_rise_mm
-    while z < sh[2]:
-        us = points_at(arm, 2, z)
-        if len(us) >= 2:
-            pts = arm.points3d(us)
-            f, b = pts[np.argmin(pts[:, 1])], pts[np.argmax(pts[:, 1])]
-            w = float(np.linalg.norm(b - f))
-            if prev is not None and w - prev < p.fold_threshold_mm:
-                fold = (f, b)
-                break
-            prev = w
-        z += p.fold_step_mm
+    fold = _folds(arm, float(axilla[2]), float(sh[2]), p)
     if fold is None:
         for k in _IDS[2:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "the armscye width never settles")
         return ArmscyeResult(out, arm, tuple(ax0))
     for name, pt in (("front_axilla_fold", fold[0]), ("back_axilla_fold", fold[1])):
-        out[f"{name}_{side}"] = Landmark.at(
-            f"{name}_{side}", pt, f"end of the first transverse line widening < {p.fold_threshold_mm} mm")
+        how = ("end of the first transverse line widening < " if p.fold_mode == "width"
+               else "first transverse line whose end moves < half of ")
+        out[f"{name}_{side}"] = Landmark.at(f"{name}_{side}", pt, f"{how}{p.fold_threshold_mm} mm")
     for name, fpt, pick in (("front_mid_axilla", fold[0], np.argmin), ("back_mid_axilla", fold[1], np.argmax)):
         zm = 0.5 * (sh[2] + fpt[2])
         us = points_at(arm, 2, zm)

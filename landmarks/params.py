@@ -110,6 +110,16 @@ class ArmscyeParams:
         fold_threshold_mm: the axilla folds are at the first line whose width
             grows by less than this over the previous one (study: 0.8).
         fold_min_rise_mm: the fold search starts this far above the axilla.
+        fold_mode: "ends" (default): each end of the transverse lines is
+            followed on its own, and a fold is where that end moves (forward or
+            backward) by less than half the threshold from one line to the next,
+            so the front fold may lie lower than the back one, as on bodies;
+            "width": both folds are the ends of the first line whose width grows
+            by less than ``fold_threshold_mm`` (the study's single line; on the
+            test bodies the front fold 11 mm high and the back one 5 mm low).
+        fold_confirm_steps: the growth must stay below the threshold on this
+            many consecutive lines (a dent or a scanner hole just above the
+            armpit must not stop the search).
         armscye_below_mm, armscye_above_mm: the armscye section is cut from
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
@@ -138,6 +148,8 @@ class ArmscyeParams:
     fold_step_mm: float = 2.0
     fold_threshold_mm: float = 0.8
     fold_min_rise_mm: float = 10.0
+    fold_mode: str = "ends"
+    fold_confirm_steps: int = 2
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
@@ -150,6 +162,12 @@ class ArmscyeParams:
     crease_min_x_mm: float = 60.0
     coronal_margin_mm: float = 100.0
     shoulder_plane_rise_mm: float = 40.0
+
+    def __post_init__(self) -> None:
+        if self.fold_mode not in ("width", "ends"):
+            raise ParameterError("armscye.fold_mode must be 'width' or 'ends'")
+        if self.fold_confirm_steps < 1:
+            raise ParameterError("armscye.fold_confirm_steps must be at least 1")
 
 
 @dataclass(frozen=True)

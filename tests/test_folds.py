@@ -1,0 +1,61 @@
+"""Axilla folds on an analytic armscye curve whose front and back settle at
+known heights."""
+
+import numpy as np
+import pytest
+from dataclasses import replace
+
+from landmarks.armscye import _folds
+from landmarks.params import ArmscyeParams, ParameterError
+from surfacing import ClosedCurve, Plane, SectionCurve
+
+Z0, Z1 = 1150.0, 1290.0     # armpit and shoulder heights
+SF, SB = 15.0, 25.0          # the front settles faster than the back
+
+
+def y_front(z):
+    return -40.0 - 30.0 * (1.0 - np.exp(-(z - Z0) / SF))
+
+
+def y_back(z):
+    return 40.0 + 30.0 * (1.0 - np.exp(-(z - Z0) / SB))
+
+
+@pytest.fixture(scope="module")
+def arm():
+    z = np.linspace(Z0, Z1, 400)
+    t = np.linspace(np.pi, 2 * np.pi, 80)[1:-1]
+    bottom = np.column_stack([40.0 * np.cos(t), Z0 + 20.0 * np.sin(t)])           # the U under the arm
+    top = np.column_stack([np.linspace(y_back(Z1), y_front(Z1), 60)[1:-1], np.full(58, Z1 + 20.0)])
+    loop = np.vstack([bottom, np.column_stack([y_back(z), z]), top, np.column_stack([y_front(z[::-1]), z[::-1]])])
+    plane = Plane.make((60.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))   # local (u, v) = world (y, z)
+    return SectionCurve(plane, ClosedCurve.fit(loop), "armscye")
+
+
+def _settle(scale, step, limit):
+    # where the end moves by `limit` per `step`: |dy/dz| = (30 / scale) exp(-(z - Z0) / scale) = limit / step
+    return Z0 + scale * np.log(30.0 * step / (scale * limit))
+
+
+def test_ends_mode_finds_each_fold_at_its_own_height(arm):
+    p = ArmscyeParams()
+    f, b = _folds(arm, Z0 - 20.0, Z1, p)
+    assert p.fold_mode == "ends"
+    assert f[2] == pytest.approx(_settle(SF, 2.0, 0.4), abs=0.3)
+    assert b[2] == pytest.approx(_settle(SB, 2.0, 0.4), abs=0.3)
+    assert b[2] - f[2] > 8.0                       # the back fold higher, as on bodies
+    assert f[1] == pytest.approx(y_front(f[2]), abs=0.5) and b[1] == pytest.approx(y_back(b[2]), abs=0.5)
+
+
+def test_width_mode_puts_both_folds_on_one_line(arm):
+    f, b = _folds(arm, Z0 - 20.0, Z1, replace(ArmscyeParams(), fold_mode="width"))
+    assert f[2] == pytest.approx(b[2], abs=1e-6)
+    ends = _folds(arm, Z0 - 20.0, Z1, ArmscyeParams())
+    assert ends[0][2] - 1.0 < f[2] < ends[1][2] + 1.0
+
+
+def test_fold_parameters_are_checked():
+    with pytest.raises(ParameterError):
+        ArmscyeParams(fold_mode="middle")
+    with pytest.raises(ParameterError):
+        ArmscyeParams(fold_confirm_steps=0)
