@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .cleaning import point_spacing
 from .errors import ParameterError
 
 
@@ -49,11 +50,15 @@ class ReconstructParams:
             the samples; farther out the rough solid decides inside and outside.
         orient_iterations: rounds of making each normal's sign agree with its
             neighbours' (weighted by how sure each one is).
+        merge_voxels: a cloud denser than the grid is first merged to the
+            centroids of cubes this many grid edges wide (a 1M-point scan then
+            costs little more than a 200k one; the centroids lie within a few
+            hundredths of a millimetre of a body's surface).
     """
 
     enabled: bool = True
     voxel_spacings: float = 1.0
-    min_voxel_mm: float = 2.5
+    min_voxel_mm: float = 3.0
     max_voxel_mm: float = 6.0
     closing_spacings: float = 3.0
     min_closing_mm: float = 10.0
@@ -63,6 +68,7 @@ class ReconstructParams:
     field_neighbours: int = 6
     band_voxels: int = 2
     orient_iterations: int = 10
+    merge_voxels: float = 1.0
 
     def __post_init__(self) -> None:
         if not 0 < self.min_voxel_mm <= self.max_voxel_mm:
@@ -77,6 +83,17 @@ class ReconstructParams:
 def voxel_size(spacing_mm: float, params: ReconstructParams = ReconstructParams()) -> float:
     """Grid edge (mm) for a cloud of the given median point spacing."""
     return float(np.clip(params.voxel_spacings * spacing_mm, params.min_voxel_mm, params.max_voxel_mm))
+
+
+def _merge(points: np.ndarray, edge: float) -> np.ndarray:
+    """Centroids of the points in each cube of the given edge."""
+    key = np.floor((points - points.min(axis=0)) / edge).astype(np.int64)
+    _, inv, count = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    inv = inv.ravel()
+    out = np.zeros((len(count), 3))
+    for k in range(3):
+        out[:, k] = np.bincount(inv, weights=points[:, k], minlength=len(count))
+    return out / count[:, None]
 
 
 def _rough_solid(points: np.ndarray, lo: np.ndarray, h: float, shape: tuple[int, int, int],
@@ -187,6 +204,9 @@ def mesh_from_cloud(points: np.ndarray, spacing_mm: float,
 
     points = np.asarray(points, dtype=float)
     h = voxel_size(spacing_mm, params)
+    if params.merge_voxels > 0 and spacing_mm < 0.5 * params.merge_voxels * h:
+        points = _merge(points, params.merge_voxels * h)
+        spacing_mm = point_spacing(points)
     closing_mm = max(params.closing_spacings * spacing_mm, params.min_closing_mm)
     margin = int(np.ceil(closing_mm / h)) + params.band_voxels + 4
     lo = points.min(axis=0) - margin * h              # centre of voxel (0, 0, 0)
