@@ -22,6 +22,7 @@ from scipy import stats
 from surfacing import ParameterError
 
 from .corrections import CorrectionRule, Profile
+from .paramfile import toml_value as q
 
 #: Groupings a landmark's offsets may follow ("all": one offset for every body).
 GROUPINGS = ("all", "bmi", "neck", "shoulder", "upper_body")
@@ -128,9 +129,6 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
 
 def profile_to_toml(profile: Profile) -> str:
     """The profile as a TOML file that :func:`landmarks.load_profile` reads."""
-    def q(s: str) -> str:
-        return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
     lines = [f"name = {q(profile.name)}", f"description = {q(profile.description)}", ""]
     for r in profile.rules:
         lines += ["[[correction]]", f"factor = {q(r.factor)}", f"group = {q(r.group)}",

@@ -14,6 +14,8 @@ from pathlib import Path
 
 from surfacing import ParameterError
 
+from .paramfile import coerce, field_docs, parse_assignments, toml_value  # noqa: F401 (parse_assignments re-exported)
+
 
 @dataclass(frozen=True)
 class StackParams:
@@ -339,12 +341,12 @@ class LandmarkParams:
         for f in fields(self):
             group = getattr(self, f.name)
             lines.append(f"[{f.name}]")
-            docs = _field_docs(type(group))
+            docs = field_docs(type(group))
             for g in fields(group):
                 v = getattr(group, g.name)
                 if g.name in docs:
                     lines.append(f"# {docs[g.name]}")
-                lines.append(f"{g.name} = {_toml_value(v)}")
+                lines.append(f"{g.name} = {toml_value(v)}")
             lines.append("")
         return "\n".join(lines)
 
@@ -368,7 +370,7 @@ class LandmarkParams:
             types = {f.name: f for f in fields(cur)}
             if name not in types:
                 raise ParameterError(f"unknown parameter {key!r}")
-            groups[g] = replace(cur, **{name: _coerce(getattr(cur, name), val, key)})
+            groups[g] = replace(cur, **{name: coerce(getattr(cur, name), val, key)})
         return LandmarkParams(**groups)
 
     @classmethod
@@ -382,63 +384,3 @@ class LandmarkParams:
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ParameterError(f"{p}: not a valid TOML file ({exc})") from exc
         return cls().with_overrides(data)
-
-
-def _toml_value(v) -> str:
-    if isinstance(v, tuple):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, float):
-        return repr(v)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    return str(v)
-
-
-def _field_docs(cls) -> dict[str, str]:
-    """One-line descriptions of a parameter class's attributes, from its docstring."""
-    out: dict[str, str] = {}
-    cur = None
-    for line in (cls.__doc__ or "").splitlines():
-        t = line.strip()
-        if ":" in t and t.split(":", 1)[0].replace("_", "").replace(", ", "").isalnum() and line.startswith("        ") \
-                and not line.startswith("            "):
-            name, text = t.split(":", 1)
-            cur = [n.strip() for n in name.split(",")]
-            for n in cur:
-                out[n] = text.strip()
-        elif cur and line.startswith("            ") and t:
-            for n in cur:
-                out[n] += " " + t
-        else:
-            cur = None
-    return out
-
-
-def _coerce(current, value, key: str):
-    """Convert ``value`` (from TOML or the command line) to the type of ``current``."""
-    try:
-        if isinstance(value, str) and not isinstance(current, str):
-            value = tomllib.loads(f"v = {value}")["v"]
-        if isinstance(current, tuple):
-            out = tuple(type(current[0])(x) for x in value) if current else tuple(value)
-            if len(current) and len(out) != len(current) and len(current) == 2:
-                raise ValueError("needs two values")
-            return out
-        if isinstance(current, bool):
-            return bool(value)
-        return type(current)(value)
-    except (ValueError, TypeError, tomllib.TOMLDecodeError) as exc:
-        raise ParameterError(f"parameter {key}: cannot use {value!r} ({exc})") from exc
-
-
-def parse_assignments(items: list[str]) -> dict:
-    """``["neck.tilt_max_deg=25", ...]`` -> ``{"neck.tilt_max_deg": "25"}``."""
-    out = {}
-    for it in items:
-        if "=" not in it:
-            raise ParameterError(f"--set takes group.name=value, got {it!r}")
-        k, v = it.split("=", 1)
-        out[k.strip()] = v.strip()
-    return out
