@@ -84,10 +84,13 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams
         return None
     w = pts[run_order(sel)]
     q = w[:, 1:]  # (y, z)
-    # depth of each point inside the hull's front-facing edges (normals toward -y)
+    # depth of each point inside the hull's front-facing edges (normals toward -y),
+    # for the points between the edge's two ends (beyond them the profile may
+    # curve away from the edge's line without being any hollow)
     best, depth = None, p.min_recess_mm
-    for nrm, off, _ in hull_edges(q, (-1.0, 0.0), 0.0):
-        d = -(q @ nrm + off)
+    for nrm, off, simplex in hull_edges(q, (-1.0, 0.0), 0.0):
+        z0, z1 = sorted(q[simplex, 1])
+        d = np.where((q[:, 1] > z0) & (q[:, 1] < z1), -(q @ nrm + off), -np.inf)
         k = int(np.argmax(d))
         if d[k] > depth:
             best, depth = (w[k], flat_range(w[:, 2], d, k, tol)), d[k]
