@@ -179,9 +179,13 @@ def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
     n = p.fold_confirm_steps
 
     def settled_at(growth: np.ndarray, limit: float) -> float | None:
+        # the growth must first have exceeded the limit to fall below it: lines
+        # that barely move at the bottom (an armpit bridged by the scan or its
+        # meshing, a channel instead of a gap) do not settle the search
         small = growth < limit
         mid = 0.5 * (zs[:-1] + zs[1:])
-        for i in range(len(small) - n + 1):
+        start = int(np.argmax(~small)) if (~small).any() else 0
+        for i in range(start, len(small) - n + 1):
             if small[i:i + n].all():
                 if i == 0:
                     return float(mid[0])

@@ -59,3 +59,26 @@ def test_fold_parameters_are_checked():
         ArmscyeParams(fold_mode="middle")
     with pytest.raises(ParameterError):
         ArmscyeParams(fold_confirm_steps=0)
+
+
+def test_back_side_moving_forward_above_the_armpit_does_not_settle_the_search():
+    # a bridged armpit, as a point cloud meshed across a narrow gap leaves it:
+    # above a shallow U the back side first runs forward (its end moves to -y,
+    # a "growth" below any limit) for D mm before the armscye widens; the back
+    # fold is where that widening settles, not on the first line
+    d = 20.0
+
+    def yb(z):
+        r = np.clip(z - Z0 - d, 0.0, None)
+        return 40.0 + 20.0 * np.clip(1.0 - (z - Z0) / d, 0.0, None) + 30.0 * (1.0 - np.exp(-r / SB))
+
+    z = np.linspace(Z0, Z1, 400)
+    t = np.linspace(np.pi, 2 * np.pi, 80)[1:-1]
+    bottom = np.column_stack([10.0 + 50.0 * np.cos(t), Z0 + 8.0 * np.sin(t)])      # shallow U, -40 .. 60
+    top = np.column_stack([np.linspace(yb(Z1), y_front(Z1), 60)[1:-1], np.full(58, Z1 + 20.0)])
+    loop = np.vstack([bottom, np.column_stack([yb(z), z]), top, np.column_stack([y_front(z[::-1]), z[::-1]])])
+    plane = Plane.make((60.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+    arm = SectionCurve(plane, ClosedCurve.fit(loop), "armscye")
+    f, b = _folds(arm, Z0 - 8.0, Z1, ArmscyeParams())
+    assert b[2] == pytest.approx(_settle(SB, 2.0, 0.4) + d, abs=1.5)
+    assert f[2] == pytest.approx(_settle(SF, 2.0, 0.4), abs=0.5)
