@@ -16,6 +16,7 @@ and the fold.  Scapular and back protrusion points have no anatomical truth.
     python examples/make_test_bodies.py --out /tmp/scanblock_bodies   # needs anny + torch
     python benchmarks/accuracy.py --bodies /tmp/scanblock_bodies [--profile none] [--out report.md]
         [--calibrate-cv]   # heights corrected by profiles calibrated on the other bodies
+        [--config FILE] [--set neck.girth_deviation=0.11]   # score a parameter variant
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from landmarks import LANDMARK_IDS, find_landmarks
+from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks, parse_assignments
 from landmarks.validate import compare
 from surfacing import ScanError, prepare_scan
 
@@ -49,7 +50,7 @@ def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
     return z
 
 
-def run(bodies_dir: Path, profile: str) -> list[dict]:
+def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams()) -> list[dict]:
     truth = json.loads((bodies_dir / "truth.json").read_text())
     records = truth["bodies"]
     rows = []
@@ -58,7 +59,7 @@ def run(bodies_dir: Path, profile: str) -> list[dict]:
         t0 = time.perf_counter()
         try:
             scan = prepare_scan(path)
-            res = find_landmarks(scan, profile=profile)
+            res = find_landmarks(scan, params, profile=profile)
         except ScanError as exc:
             rows.append({"name": b["name"], "error": str(exc), "groups": b.get("groups", {})})
             continue
@@ -172,11 +173,19 @@ def main() -> None:
     ap.add_argument("--out", help="also write the report here")
     ap.add_argument("--calibrate-cv", action="store_true",
                     help="report heights corrected by leave-one-body-out calibration profiles")
+    ap.add_argument("--config", help="TOML file of method parameters (as `scanblock landmarks --config`)")
+    ap.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
+                    help="override one method parameter (as `scanblock landmarks --set`)")
     args = ap.parse_args()
-    rows = run(Path(args.bodies), args.profile)
+    params = LandmarkParams.from_toml(args.config) if args.config else LandmarkParams()
+    if args.set:
+        params = params.with_overrides(parse_assignments(args.set))
+    rows = run(Path(args.bodies), args.profile, params)
     if args.calibrate_cv:
         rows = cross_validated(rows)
-    text = report(rows, args.profile + (" + leave-one-body-out calibration" if args.calibrate_cv else ""))
+    label = args.profile + (" + leave-one-body-out calibration" if args.calibrate_cv else "")
+    changed = ([f"config {args.config}"] if args.config else []) + list(args.set)
+    text = report(rows, label + (f"`, parameters `{'; '.join(changed)}" if changed else ""))
     print(text)
     if args.out:
         Path(args.out).write_text(text)

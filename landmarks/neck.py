@@ -97,6 +97,19 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams
     return best
 
 
+def _temporary_sides(low: SectionCurve, p: NeckParams) -> tuple[np.ndarray, np.ndarray]:
+    """The step-3 section's left and right points: its extreme points along
+    +-x ("extreme"), or where it crosses the coronal plane through its centroid
+    ("mid_depth": a crossing, well conditioned where the neck's sides are flat)."""
+    if p.temporary_side == "mid_depth":
+        pts = low.points3d(points_at(low, 1, float(low.curve.centroid[1])))
+        cx = float(low.curve.centroid[0])
+        l, r = pts[pts[:, 0] > cx], pts[pts[:, 0] < cx]
+        if len(l) and len(r):
+            return l[np.argmax(l[:, 0])], r[np.argmin(r[:, 0])]
+    return extreme(low, (1.0, 0.0, 0.0)), extreme(low, (-1.0, 0.0, 0.0))
+
+
 def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
               tol: float = ConfidenceParams.flat_tolerance_mm) -> NeckResult:
     """Find back neck, front neck and side neck points and the neck line.
@@ -147,8 +160,7 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
     back = midline_points(low, float(cen[0]))[1]
     if back is None:
         back = extreme(low, (0.0, 1.0, 0.0))
-    side_l0 = extreme(low, (1.0, 0.0, 0.0))
-    side_r0 = extreme(low, (-1.0, 0.0, 0.0))
+    side_l0, side_r0 = _temporary_sides(low, p)
     out = {"back_neck": Landmark.at("back_neck", back,
                                     f"back point of the lowest section within {dev:.0%} of the minimum neck girth")}
     # step 4: innermost point of the sagittal profile through the front of the minimum girth

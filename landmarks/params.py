@@ -70,6 +70,10 @@ class NeckParams:
             horizontal minimum is a stray loop, not the neck.
         tilt_region_margin_mm: the part of the scan the tilted sections are cut
             from reaches this much below the lowest tilted plane.
+        temporary_side: the step-3 section's "left and right points" (the
+            temporary side neck points, where the neck line's halves meet):
+            "extreme" along +-x, or "mid_depth", where the section crosses the
+            coronal plane through its centroid.
     """
 
     search_from_top_mm: tuple[float, float] = (150.0, 350.0)
@@ -87,10 +91,13 @@ class NeckParams:
     tilt_region_margin_mm: float = 10.0
     refine_sections: int = 5
     min_tilted_fraction: float = 0.5
+    temporary_side: str = "extreme"
 
     def __post_init__(self) -> None:
         if self.front_recess not in ("hull", "local_max"):
             raise ParameterError("neck.front_recess must be 'hull' or 'local_max'")
+        if self.temporary_side not in ("extreme", "mid_depth"):
+            raise ParameterError("neck.temporary_side must be 'extreme' or 'mid_depth'")
         if self.deviation_reference not in ("tilted", "horizontal"):
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
