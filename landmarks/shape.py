@@ -26,12 +26,20 @@ from .results import Landmark, ShapeFactors
 
 
 def scan_volume_l(body: Body, p: ShapeParams) -> float:
-    """Body volume (litres) from the areas of every loop of horizontal sections."""
+    """Body volume (litres) from the areas of every loop of horizontal sections:
+    above the crotch the body's own stack (each plane the middle of its slab),
+    below it sections about ``p.volume_spacing_mm`` apart that end at the
+    stack's lowest slab."""
     s = body.scan
-    sp = SectionParams(spacing_mm=p.volume_spacing_mm, min_loop_length_mm=p.volume_min_loop_mm, min_loop_points=4)
-    secs = horizontal_sections(s, 0.5 * p.volume_spacing_mm, s.stature, sp)
-    area = sum(lp.area for sec in secs for lp in sec.loops)
-    return area * p.volume_spacing_mm / 1e6
+    step = float(body.heights[1] - body.heights[0]) if len(body.heights) > 1 else body.section_params.spacing_mm
+    upper = sum(lp.area for sec in body.stack for lp in sec.loops) * step
+    z_join = float(body.heights[0]) - 0.5 * step if len(body.heights) else s.stature
+    n = max(1, int(np.ceil(z_join / p.volume_spacing_mm)))
+    h = z_join / n
+    sp = SectionParams(spacing_mm=h, min_loop_length_mm=p.volume_min_loop_mm, min_loop_points=4)
+    legs = horizontal_sections(s, 0.5 * h, z_join - 0.25 * h, sp)
+    lower = sum(lp.area for sec in legs for lp in sec.loops) * h
+    return (upper + lower) / 1e6
 
 
 def centre_back_length(body: Body, back_neck: np.ndarray, back_waist: np.ndarray,

@@ -69,6 +69,12 @@ class CleaningReport:
         }
 
 
+def _all3(b: np.ndarray) -> np.ndarray:
+    """Row-wise ``all`` of an (N, 3) boolean array (numpy's axis-1 reduce of
+    length 3 is several times slower than two elementwise ands)."""
+    return b[:, 0] & b[:, 1] & b[:, 2]
+
+
 def compact(vertices: np.ndarray, faces: np.ndarray | None, keep_v: np.ndarray,
             cross: np.ndarray | None = None):
     """Keep the vertices in mask ``keep_v`` and the faces that use only them.
@@ -80,7 +86,7 @@ def compact(vertices: np.ndarray, faces: np.ndarray | None, keep_v: np.ndarray,
         return vertices[keep_v], None, None
     if keep_v.all():  # nothing to drop: keep the arrays as they are
         return vertices, faces, cross
-    fkeep = keep_v[faces].all(axis=1)
+    fkeep = _all3(keep_v[faces])
     remap = np.full(len(vertices), -1, dtype=np.int64)
     remap[keep_v] = np.arange(int(keep_v.sum()))
     return vertices[keep_v], remap[faces[fkeep]], (None if cross is None else cross[fkeep])
@@ -92,11 +98,11 @@ def remove_invalid(vertices: np.ndarray, faces: np.ndarray | None):
     Returns:
         (vertices, faces, face_cross, n_invalid_vertices, n_degenerate_faces)
     """
-    finite = np.isfinite(vertices).all(axis=1)
+    finite = _all3(np.isfinite(vertices))
     n_bad = int((~finite).sum())
     if faces is None:
         return vertices[finite], None, None, n_bad, 0
-    faces = faces[finite[faces].all(axis=1)]
+    faces = faces[_all3(finite[faces])]
     cross = face_cross(vertices, faces)
     area2 = np.sqrt(np.einsum("ij,ij->i", cross, cross))
     scale = max(float(np.ptp(vertices[finite], axis=0).max()) if finite.any() else 1.0, 1e-30)
@@ -188,7 +194,7 @@ def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     zmin = float(z.min())
     low = z < zmin + params.floor_search_mm
     if faces is not None:
-        fl = low[faces].all(axis=1)
+        fl = _all3(low[faces])
         ff = faces[fl]
         cr = face_cross(vertices, ff) if cross is None else cross[fl]
         nrm = np.linalg.norm(cr, axis=1)

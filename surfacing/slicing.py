@@ -128,8 +128,10 @@ def slice_mesh(
         return empty
     d = vertices @ normal
     fd = d[faces]
-    lo = fd.min(axis=1)
-    hi = fd.max(axis=1)
+    # elementwise over the three columns: numpy's axis-1 reduce of length 3 is ~10x slower
+    f0, f1, f2 = fd[:, 0], fd[:, 1], fd[:, 2]
+    lo = np.minimum(np.minimum(f0, f1), f2)
+    hi = np.maximum(np.maximum(f0, f1), f2)
     # plane k crosses face f iff lo < off_k <= hi ("above" means d >= off)
     k0 = np.searchsorted(offsets, lo, side="right")
     k1 = np.searchsorted(offsets, hi, side="right")
