@@ -32,14 +32,15 @@ are the three committed samples (``examples/data/samples.json``):
 * upper body leaning forward / backward (``spine03..01`` bent about X);
 * arms touching the torso (smaller abduction);
 * statures 1500 and 1750 mm (``height`` fitted), cup sizes 0.1 and 0.9;
-* two combined postures.
+* two combined postures;
+* more bodies in the posture groups (at least five in each).
 
 Scan-like variants of some of them: a surface point cloud (trimesh sampling),
 0.5-1.5 mm Gaussian vertex noise, holes where a booth scanner cannot see
 (under the arms, between the legs, top of the head), metres instead of mm,
 Y up instead of Z up, yaw of up to +/-10 deg, and an offset origin.
 
-23 clean bodies and 15 variants, 38 files (~20 MB). Deterministic (fixed
+35 clean bodies and 15 variants, 50 files (~23 MB). Deterministic (fixed
 seeds; the clean ``thin``/``normal``/``obese`` files are byte-identical to the
 committed samples). Takes 15-20 s on 2 CPU cores once anny's model data
 is cached.
@@ -145,6 +146,19 @@ BODIES = [
              clavicle_elev_deg=8.0, lean_deg=-6.0, phenotypes={"cupsize": 0.8},
              groups={"neck": "backward", "shoulder": "raised",
                      "upper_body": "backward", "stature": "tall", "cup": "large"}),
+    # more bodies in the posture groups, so that each has at least five
+    BodySpec("thin_neck_backward", "thin", neck_flex_deg=-15.0, groups={"neck": "backward"}),
+    BodySpec("obese_neck_backward", "obese", neck_flex_deg=-12.0, groups={"neck": "backward"}),
+    BodySpec("normal_neck_backward_mild", "normal", neck_flex_deg=-9.0, groups={"neck": "backward"}),
+    BodySpec("thin_shoulders_raised", "thin", clavicle_elev_deg=10.0, groups={"shoulder": "raised"}),
+    BodySpec("normal_shoulders_raised_mild", "normal", clavicle_elev_deg=6.0, groups={"shoulder": "raised"}),
+    BodySpec("obese_shoulders_sloped", "obese", clavicle_elev_deg=-8.0, groups={"shoulder": "sloped"}),
+    BodySpec("normal_shoulders_sloped_mild", "normal", clavicle_elev_deg=-5.0, groups={"shoulder": "sloped"}),
+    BodySpec("obese_lean_forward", "obese", lean_deg=7.0, groups={"upper_body": "forward"}),
+    BodySpec("thin_lean_backward", "thin", lean_deg=-8.0, groups={"upper_body": "backward"}),
+    BodySpec("normal_lean_backward_mild", "normal", lean_deg=-5.0, groups={"upper_body": "backward"}),
+    BodySpec("thin_arms_touching", "thin", arm_abduction_deg=9.0, groups={"arms": "touching"}),
+    BodySpec("normal_arms_touching_mild", "normal", arm_abduction_deg=12.0, groups={"arms": "touching"}),
 ]
 
 VARIANTS = [
