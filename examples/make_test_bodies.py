@@ -33,7 +33,8 @@ are the three committed samples (``examples/data/samples.json``):
 * arms touching the torso (smaller abduction);
 * statures 1500 and 1750 mm (``height`` fitted), cup sizes 0.1 and 0.9;
 * two combined postures;
-* more bodies in the posture groups (at least five in each).
+* more bodies in the posture groups (with the variants, at least five scans
+  and four bodies in each).
 
 Scan-like variants of some of them: a surface point cloud (trimesh sampling),
 0.5-1.5 mm Gaussian vertex noise, holes where a booth scanner cannot see
@@ -146,7 +147,7 @@ BODIES = [
              clavicle_elev_deg=8.0, lean_deg=-6.0, phenotypes={"cupsize": 0.8},
              groups={"neck": "backward", "shoulder": "raised",
                      "upper_body": "backward", "stature": "tall", "cup": "large"}),
-    # more bodies in the posture groups, so that each has at least five
+    # more bodies in the posture groups: each has at least four bodies (five scans)
     BodySpec("thin_neck_backward", "thin", neck_flex_deg=-15.0, groups={"neck": "backward"}),
     BodySpec("obese_neck_backward", "obese", neck_flex_deg=-12.0, groups={"neck": "backward"}),
     BodySpec("normal_neck_backward_mild", "normal", neck_flex_deg=-9.0, groups={"neck": "backward"}),

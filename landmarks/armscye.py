@@ -181,7 +181,8 @@ def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
     def settled_at(growth: np.ndarray, limit: float) -> float | None:
         # the growth must first have exceeded the limit to fall below it: lines
         # that barely move at the bottom (an armpit bridged by the scan or its
-        # meshing, a channel instead of a gap) do not settle the search
+        # meshing, a channel instead of a gap) do not settle the search; an
+        # armscye that never widens by the limit settles on its first line
         small = growth < limit
         mid = 0.5 * (zs[:-1] + zs[1:])
         start = int(np.argmax(~small)) if (~small).any() else 0

@@ -239,8 +239,11 @@ class ShapeParams:
 
     Attributes:
         density_kg_l: body density turning scan volume into mass.
-        volume_spacing_mm: spacing of the sections that integrate the volume.
-        volume_min_loop_mm: loops shorter than this are left out of the volume.
+        volume_spacing_mm: spacing of the sections that integrate the volume
+            below the crotch (above it the body's own 2 mm stack is used).
+        volume_min_loop_mm, volume_min_loop_points: loops of those sections
+            shorter than this, or with fewer points, are left out of the volume
+            (the stack's loops follow the sectioning parameters).
         back_length_margin_mm: margin of the sagittal section that measures
             the centre back length, beyond back neck and back waist.
         back_profile_inset_mm: that section's plane passes through a point this
@@ -257,6 +260,7 @@ class ShapeParams:
     density_kg_l: float = 1.01
     volume_spacing_mm: float = 5.0
     volume_min_loop_mm: float = 5.0
+    volume_min_loop_points: int = 4
     back_length_margin_mm: float = 60.0
     back_profile_inset_mm: float = 60.0
     bmi_thin: float = 18.5

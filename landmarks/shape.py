@@ -34,10 +34,13 @@ def scan_volume_l(body: Body, p: ShapeParams) -> float:
     step = float(body.heights[1] - body.heights[0]) if len(body.heights) > 1 else body.section_params.spacing_mm
     upper = sum(lp.area for sec in body.stack for lp in sec.loops) * step
     z_join = float(body.heights[0]) - 0.5 * step if len(body.heights) else s.stature
+    if z_join <= 0.0:
+        return upper / 1e6
     n = max(1, int(np.ceil(z_join / p.volume_spacing_mm)))
     h = z_join / n
-    sp = SectionParams(spacing_mm=h, min_loop_length_mm=p.volume_min_loop_mm, min_loop_points=4)
-    legs = horizontal_sections(s, 0.5 * h, z_join - 0.25 * h, sp)
+    sp = SectionParams(spacing_mm=h, min_loop_length_mm=p.volume_min_loop_mm,
+                       min_loop_points=p.volume_min_loop_points)
+    legs = horizontal_sections(s, 0.5 * h, z_join - 0.25 * h, sp)  # the quarter step keeps the top plane
     lower = sum(lp.area for sec in legs for lp in sec.loops) * h
     return (upper + lower) / 1e6
 

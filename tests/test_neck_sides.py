@@ -10,10 +10,11 @@ from landmarks.params import NeckParams, ParameterError
 from surfacing import ClosedCurve, Plane, SectionCurve
 
 Z = 1380.0
+X0 = 25.0   # the neck off the x = 0 plane: the sides are split at the section's own centroid
 
 
 def egg(t):
-    return np.column_stack([60.0 * np.cos(t) * (1.0 + 0.3 * np.sin(t)), 50.0 * np.sin(t)])
+    return np.column_stack([X0 + 60.0 * np.cos(t) * (1.0 + 0.3 * np.sin(t)), 50.0 * np.sin(t)])
 
 
 @pytest.fixture(scope="module")
@@ -37,8 +38,15 @@ def test_mid_depth_sides_cross_the_centroid_plane(section):
     assert l[1] == pytest.approx(cy, abs=1e-6) and r[1] == pytest.approx(cy, abs=1e-6)
     # the egg at y = cy: sin t = cy / 50, x = +-60 cos t (1 + 0.3 sin t)
     s = cy / 50.0
-    assert l[0] == pytest.approx(60.0 * np.sqrt(1 - s * s) * (1 + 0.3 * s), abs=0.05)
-    assert r[0] == pytest.approx(-l[0], abs=0.05)
+    half = 60.0 * np.sqrt(1 - s * s) * (1 + 0.3 * s)
+    assert l[0] == pytest.approx(X0 + half, abs=0.05)
+    assert r[0] == pytest.approx(X0 - half, abs=0.05)
+    e = egg(np.linspace(0.0, 2 * np.pi, 200001))
+    x, y = e[:-1, 0], e[:-1, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    assert cy == pytest.approx(((y + yn) * cross).sum() / (3.0 * cross.sum()), abs=0.05)  # polygon centroid
+    assert abs(cy - e[np.argmax(e[:, 0]), 1]) > 5.0   # not the depth of the extreme points
 
 
 def test_temporary_side_is_checked():
