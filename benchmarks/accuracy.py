@@ -28,8 +28,9 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks, parse_assignments
+from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks
 from landmarks.validate import compare
+from scanblock.pipeline import method_setup
 from surfacing import ScanError, prepare_scan
 
 TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
@@ -177,9 +178,10 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
                     help="override one method parameter (as `scanblock landmarks --set`)")
     args = ap.parse_args()
-    params = LandmarkParams.from_toml(args.config) if args.config else LandmarkParams()
-    if args.set:
-        params = params.with_overrides(parse_assignments(args.set))
+    try:
+        params, _ = method_setup(args.config, args.set, args.profile)
+    except (ScanError, ValueError, OSError) as exc:
+        raise SystemExit(f"accuracy: {exc}") from None
     rows = run(Path(args.bodies), args.profile, params)
     if args.calibrate_cv:
         rows = cross_validated(rows)

@@ -161,3 +161,12 @@ def midline_points(curve: SectionCurve, x: float = 0.0) -> tuple[np.ndarray | No
         return None, None
     p = curve.points3d(us)
     return p[np.argmin(p[:, 1])], p[np.argmax(p[:, 1])]
+
+
+def side_points(curve: SectionCurve, y: float, x_centre: float = 0.0) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(left, right): the outermost points where a section curve crosses the
+    plane y = const on either side of x = ``x_centre`` (None where it does not)."""
+    us = points_at(curve, 1, y)
+    p = curve.points3d(us) if len(us) else np.zeros((0, 3))
+    l, r = p[p[:, 0] > x_centre], p[p[:, 0] < x_centre]
+    return (l[np.argmax(l[:, 0])] if len(l) else None, r[np.argmin(r[:, 0])] if len(r) else None)

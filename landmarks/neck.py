@@ -35,7 +35,7 @@ import numpy as np
 
 from surfacing import ClosedCurve, Plane, SectionCurve
 
-from .body import Body, extreme, flat_range, hull_edges, midline_points, points_at, run_order
+from .body import Body, extreme, flat_range, hull_edges, midline_points, run_order, side_points
 from .params import ConfidenceParams, NeckParams
 from .results import Landmark
 
@@ -102,11 +102,9 @@ def _temporary_sides(low: SectionCurve, p: NeckParams) -> tuple[np.ndarray, np.n
     +-x ("extreme"), or where it crosses the coronal plane through its centroid
     ("mid_depth": a crossing, well conditioned where the neck's sides are flat)."""
     if p.temporary_side == "mid_depth":
-        pts = low.points3d(points_at(low, 1, float(low.curve.centroid[1])))
-        cx = float(low.curve.centroid[0])
-        l, r = pts[pts[:, 0] > cx], pts[pts[:, 0] < cx]
-        if len(l) and len(r):
-            return l[np.argmax(l[:, 0])], r[np.argmin(r[:, 0])]
+        l, r = side_points(low, float(low.curve.centroid[1]), float(low.curve.centroid[0]))
+        if l is not None and r is not None:
+            return l, r
     return extreme(low, (1.0, 0.0, 0.0)), extreme(low, (-1.0, 0.0, 0.0))
 
 
@@ -208,14 +206,10 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
             half = body.fit_loop(fplane, fsec.points)
         else:
             half = low
-        us = points_at(half, 1, y_mid)
-        sp = half.points3d(us) if len(us) else np.zeros((0, 3))
-        for side, sgn in (("left", 1.0), ("right", -1.0)):
-            cand = sp[sgn * (sp[:, 0] - cen[0]) > 0] if len(sp) else sp
+        for side, pt in zip(("left", "right"), side_points(half, y_mid, float(cen[0]))):
             lid = f"side_neck_{side}"
-            if len(cand):
-                out[lid] = Landmark.at(lid, cand[np.argmax(sgn * cand[:, 0])],
-                                       "neck line at half the depth between front and back neck points")
+            if pt is not None:
+                out[lid] = Landmark.at(lid, pt, "neck line at half the depth between front and back neck points")
             else:
                 out[lid] = Landmark.missing(lid, "the neck line does not reach mid depth on this side")
     except (ValueError, AttributeError, np.linalg.LinAlgError) as exc:

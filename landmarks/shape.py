@@ -31,7 +31,7 @@ def scan_volume_l(body: Body, p: ShapeParams) -> float:
     below it sections about ``p.volume_spacing_mm`` apart that end at the
     stack's lowest slab."""
     s = body.scan
-    step = float(body.heights[1] - body.heights[0]) if len(body.heights) > 1 else body.section_params.spacing_mm
+    step = body.section_params.spacing_mm  # the stack's spacing
     upper = sum(lp.area for sec in body.stack for lp in sec.loops) * step
     z_join = float(body.heights[0]) - 0.5 * step if len(body.heights) else s.stature
     if z_join <= 0.0:

@@ -24,7 +24,7 @@ import numpy as np
 
 from surfacing import OpenCurve, SectionCurve
 
-from .body import Body, flat_range, hull_edges, midline_points, points_at
+from .body import Body, flat_range, hull_edges, midline_points, side_points
 from .params import ConfidenceParams, WaistParams
 from .results import Landmark
 
@@ -54,13 +54,10 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
         return {}, c
     out["front_waist"] = Landmark.at("front_waist", front, "waist section on the mid-sagittal plane, front")
     y_mid = 0.5 * (front[1] + back[1])
-    us = points_at(c, 1, y_mid)
-    pts = c.points3d(us) if len(us) else np.zeros((0, 3))
-    for side, sgn in (("left", 1.0), ("right", -1.0)):
+    for side, pt in zip(("left", "right"), side_points(c, y_mid)):
         lid = f"side_waist_{side}"
-        cand = pts[sgn * pts[:, 0] > 0] if len(pts) else pts
-        if len(cand):
-            out[lid] = Landmark.at(lid, cand[np.argmax(sgn * cand[:, 0])], "waist section at half the depth")
+        if pt is not None:
+            out[lid] = Landmark.at(lid, pt, "waist section at half the depth")
         else:
             out[lid] = Landmark.missing(lid, "the waist section does not reach mid depth")
     return out, c
