@@ -21,6 +21,11 @@
   lower than its back fold, and one line cannot have both.  Either way the
   growth must stay small on ``fold_confirm_steps`` (2) lines in a row, so a
   dent or a scanner hole just above the armpit does not end the search.
+  The back end's growth is measured relative to the body's lean
+  (``fold_back_reference = "back_line"``): the slope of the centre back below
+  the armpit less that of an upright body.  The study's lines are horizontal,
+  so on a body leaning forward the back of the armscye runs forward with
+  height and its growth falls below the limit too early.
 * Front / back mid-axilla points: on the armscye curve at half the height
   between the shoulder point and the front / back fold.
 
@@ -157,12 +162,35 @@ def _lowest_near(arm: SectionCurve, ax0: np.ndarray, sgn: float, medial_mm: floa
     return q[int(np.argmin(q[:, 2]))]
 
 
+def back_line_slope(body: Body, z_axilla: float, p: ArmscyeParams) -> float | None:
+    """dy/dz of the centre back below the armpit: a straight line through the
+    back-most points, within ``fold_back_line_half_width_mm`` of each section's
+    centre, of the stack sections ``fold_back_line_span_mm`` below the axilla
+    (negative where the back leans forward going up)."""
+    lo, hi = z_axilla - p.fold_back_line_span_mm[1], z_axilla - p.fold_back_line_span_mm[0]
+    zs, ys = [], []
+    for i in np.flatnonzero((body.heights >= lo) & (body.heights <= hi)):
+        loop = body.stack[i].torso
+        if loop is None:
+            continue
+        q = loop.points  # horizontal plane: local (u, v) = world (x, y)
+        near = np.abs(q[:, 0] - q[:, 0].mean()) <= p.fold_back_line_half_width_mm
+        if near.any():
+            zs.append(body.heights[i])
+            ys.append(q[near, 1].max())
+    if len(zs) < 3:
+        return None
+    return float(np.polyfit(zs, ys, 1)[0])
+
+
 def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
-           p: ArmscyeParams) -> tuple[np.ndarray, np.ndarray] | None:
+           p: ArmscyeParams, back_slope: float = 0.0) -> tuple[np.ndarray, np.ndarray] | None:
     """Front and back fold points on the transverse lines upward from the axilla.
     The growth from one line to the next is taken at their mid height and
     interpolated linearly to the height where it falls to the limit, so the
-    folds are not tied to the 2 mm line spacing."""
+    folds are not tied to the 2 mm line spacing.  ``back_slope`` (dy/dz, the
+    body's lean) is the line the back end's growth is measured from ("ends"
+    mode)."""
     zs, ends = [], []
     z = z_axilla + p.fold_min_rise_mm
     while z < z_shoulder:
@@ -206,7 +234,7 @@ def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
         zb = zf
     else:
         zf = settled_at(-np.diff(f), 0.5 * p.fold_threshold_mm)   # the front end moves to -y
-        zb = settled_at(np.diff(b), 0.5 * p.fold_threshold_mm)    # the back end moves to +y
+        zb = settled_at(np.diff(b) - back_slope * np.diff(zs), 0.5 * p.fold_threshold_mm)  # the back end moves to +y
     if zf is None or zb is None:
         return None
     front, back = end_at(zf, np.argmin), end_at(zb, np.argmax)
@@ -245,7 +273,9 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
                                             note + ("the armscye section is not a closed ring below the armpit",))
     else:
         out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
-    fold = _folds(arm, float(axilla[2]), float(sh[2]), p)
+    slope = back_line_slope(body, float(axilla[2]), p) if p.fold_back_reference == "back_line" else None
+    lean = 0.0 if slope is None else slope - p.fold_back_line_upright_slope
+    fold = _folds(arm, float(axilla[2]), float(sh[2]), p, lean)
     if fold is None:
         for k in _IDS[2:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "the armscye width never settles")

@@ -129,6 +129,20 @@ class ArmscyeParams:
         fold_confirm_steps: the growth must stay below the threshold on this
             many consecutive lines (a dent or a scanner hole just above the
             armpit must not stop the search).
+        fold_back_reference: "back_line" (default, "ends" mode): the back
+            end's growth is measured relative to the lean of the centre back,
+            its slope between ``fold_back_line_span_mm`` below the axilla less
+            that of an upright body, so a body leaning forward or backward is
+            measured as if it stood upright; "vertical": in world y, as the
+            study's horizontal lines do (on the test bodies that puts the back
+            fold 7.5 mm low on bodies leaning forward, 4 mm high leaning back).
+        fold_back_line_upright_slope: dy/dz of that part of the centre back on
+            an upright body (it slopes forward going up: -0.13, about 7 deg,
+            the value that centres the back folds of the generated test bodies).
+        fold_back_line_span_mm: (from, to) depth below the axilla of the stack
+            sections whose back-most points near the centre line give that slope.
+        fold_back_line_half_width_mm: those points lie within this distance of
+            the section's centre in x (not an arm's back where the arms touch).
         armscye_below_mm, armscye_above_mm: the armscye section is cut from
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
@@ -159,6 +173,10 @@ class ArmscyeParams:
     fold_min_rise_mm: float = 10.0
     fold_mode: str = "ends"
     fold_confirm_steps: int = 2
+    fold_back_reference: str = "back_line"
+    fold_back_line_upright_slope: float = -0.13
+    fold_back_line_span_mm: tuple[float, float] = (100.0, 300.0)
+    fold_back_line_half_width_mm: float = 50.0
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
@@ -175,6 +193,11 @@ class ArmscyeParams:
     def __post_init__(self) -> None:
         if self.fold_mode not in ("width", "ends"):
             raise ParameterError("armscye.fold_mode must be 'width' or 'ends'")
+        if self.fold_back_reference not in ("vertical", "back_line"):
+            raise ParameterError("armscye.fold_back_reference must be 'vertical' or 'back_line'")
+        lo, hi = self.fold_back_line_span_mm
+        if not 0 <= lo < hi:
+            raise ParameterError("armscye.fold_back_line_span_mm must be (from, to) with 0 <= from < to")
         if self.fold_confirm_steps < 1:
             raise ParameterError("armscye.fold_confirm_steps must be at least 1")
 

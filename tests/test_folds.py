@@ -82,3 +82,57 @@ def test_back_side_moving_forward_above_the_armpit_does_not_settle_the_search():
     f, b = _folds(arm, Z0 - 8.0, Z1, ArmscyeParams())
     assert b[2] == pytest.approx(_settle(SB, 2.0, 0.4) + d, abs=1.5)
     assert f[2] == pytest.approx(_settle(SF, 2.0, 0.4), abs=0.5)
+
+
+def _leaning_arm(s):
+    """The analytic armscye of a body leaning by dy/dz = s (sheared about the armpit)."""
+    z = np.linspace(Z0, Z1, 400)
+    t = np.linspace(np.pi, 2 * np.pi, 80)[1:-1]
+    bottom = np.column_stack([40.0 * np.cos(t), Z0 + 20.0 * np.sin(t)])
+    top = np.column_stack([np.linspace(y_back(Z1), y_front(Z1), 60)[1:-1], np.full(58, Z1 + 20.0)])
+    loop = np.vstack([bottom, np.column_stack([y_back(z), z]), top, np.column_stack([y_front(z[::-1]), z[::-1]])])
+    loop[:, 0] += s * (loop[:, 1] - Z0)
+    plane = Plane.make((60.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+    return SectionCurve(plane, ClosedCurve.fit(loop), "armscye")
+
+
+def test_back_fold_measured_from_the_back_line_follows_the_lean():
+    p = ArmscyeParams()
+    upright = _settle(SB, 2.0, 0.4)
+    for s in (-0.15, 0.1):
+        arm = _leaning_arm(s)
+        # measured in world y, a lean moves the back fold (forward: lower; backward: higher)
+        moved = _folds(arm, Z0 - 20.0, Z1, p)[1][2]
+        assert (moved - upright) * s > 0 and abs(moved - upright) > 5.0
+        # measured from the lean's own line it stays where the upright body has it
+        assert _folds(arm, Z0 - 20.0, Z1, p, back_slope=s)[1][2] == pytest.approx(upright, abs=0.5)
+
+
+class _Stack:
+    """A stand-in body: horizontal torso loops (ellipses) whose centre moves by
+    dy/dz = s, and an upright arm stuck to the side reaching further back
+    (which, were it counted, would pull the slope towards 0)."""
+
+    def __init__(self, s, z_arm_back=60.0):
+        from surfacing.sections import Loop
+
+        self.heights = np.arange(800.0, 1300.0, 2.0)
+        th = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+        self.stack = []
+        for z in self.heights:
+            pts = np.column_stack([150 * np.cos(th), 100 * np.sin(th) + s * (z - 1000.0)])
+            arm = np.column_stack([165 + 10 * np.cos(th[:50]), 100 + z_arm_back * np.sin(th[:50])])  # upright
+            self.stack.append(type("S", (), {"torso": Loop(np.vstack([pts, arm]), label="torso")})())
+
+
+def test_back_line_slope_is_the_centre_back_slope():
+    from landmarks.armscye import back_line_slope
+
+    p = ArmscyeParams(fold_back_reference="back_line")
+    for s in (-0.2, 0.0, 0.12):
+        assert back_line_slope(_Stack(s), 1250.0, p) == pytest.approx(s, abs=1e-6)
+    assert back_line_slope(_Stack(0.1), 820.0, p) is None       # no sections below the span
+    with pytest.raises(ParameterError):
+        ArmscyeParams(fold_back_reference="spine")
+    with pytest.raises(ParameterError):
+        ArmscyeParams(fold_back_line_span_mm=(300.0, 100.0))
