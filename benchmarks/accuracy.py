@@ -51,7 +51,12 @@ def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
     return z
 
 
-def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams()) -> list[dict]:
+def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(), sweep: bool = False) -> list[dict]:
+    """Landmarks of every body against its truth (with ``sweep``, also the back
+    and side neck heights for each girth deviation that calibration may choose)."""
+    from landmarks.calibrate import CalibrationParams
+    from landmarks.neck import deviation_sweep
+
     truth = json.loads((bodies_dir / "truth.json").read_text())
     records = truth["bodies"]
     rows = []
@@ -65,6 +70,8 @@ def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(
             rows.append({"name": b["name"], "error": str(exc), "groups": b.get("groups", {})})
             continue
         dt = time.perf_counter() - t0
+        variants = ({"neck.girth_deviation": deviation_sweep(res.body, res.params.neck, CalibrationParams().deviation_grid,
+                                                              res.params.confidence.flat_tolerance_mm)} if sweep else {})
         tf = {k: np.asarray(v, dtype=float) for k, v in b["landmarks_file"].items()}
         tc = {k: scan.frame.to_canonical(v[None])[0] for k, v in tf.items()}
         for k, v in b.get("auxiliary_canonical_mm", {}).items():
@@ -78,7 +85,7 @@ def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(
         rows.append({"name": b["name"], "groups": groups, "kind": b.get("kind", ""),
                      "corruption": b.get("corruption"), "found": found, "alg": alg, "ranges": ranges, "truth": tc,
                      "truth_z": th, "seconds": dt, "bmi_group": res.factors.groups.get("bmi"),
-                     "alg_groups": dict(res.factors.groups)})
+                     "alg_groups": dict(res.factors.groups), "variants": variants})
     return rows
 
 
@@ -149,22 +156,28 @@ def report(rows: list[dict], profile: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def cross_validated(rows: list[dict]) -> list[dict]:
+def cross_validated(rows: list[dict]) -> tuple[list[dict], str]:
     """Each body's heights corrected by a profile calibrated on the others
     (:func:`landmarks.calibrate.calibrate`), every variant of its base body left
-    out: how a calibration profile performs on bodies it has not seen."""
+    out: how a calibration profile performs on bodies it has not seen.
+    Returns the rows and which parameter values the profiles chose."""
     from landmarks.calibrate import Sample, apply_heights, calibrate
 
     ok = [r for r in rows if "error" not in r]
     base = [r["name"].split("__")[0] for r in ok]
-    samples = [Sample(r["name"], r["alg_groups"], {k: float(v[2]) for k, v in r["alg"].items()}, r["truth_z"])
-               for r in ok]
-    out = []
+    samples = [Sample(r["name"], r["alg_groups"], {k: float(v[2]) for k, v in r["alg"].items()}, r["truth_z"],
+                      r.get("variants", {})) for r in ok]
+    out, chosen = [], defaultdict(int)
+    profiles: dict[str, object] = {}
     for i, r in enumerate(ok):
-        prof = calibrate([s for s, b in zip(samples, base) if b != base[i]])
-        z = apply_heights(prof, r["alg_groups"], samples[i].measured)
+        if base[i] not in profiles:  # one profile per left-out base body
+            profiles[base[i]] = calibrate([s for s, b in zip(samples, base) if b != base[i]])
+            for rule in profiles[base[i]].rules:
+                if rule.parameter is not None:
+                    chosen[f"{rule.parameter} = {rule.value:g}"] += 1
+        z = apply_heights(profiles[base[i]], r["alg_groups"], samples[i].measured, samples[i].variants)
         out.append({**r, "alg": {k: np.array([v[0], v[1], z[k]]) for k, v in r["alg"].items()}})
-    return out
+    return out, ", ".join(f"{k} in {n} of {len(profiles)} profiles" for k, n in sorted(chosen.items())) or "none"
 
 
 def main() -> None:
@@ -182,10 +195,11 @@ def main() -> None:
         params, _ = method_setup(args.config, args.set, args.profile)
     except (ScanError, ValueError, OSError) as exc:
         raise SystemExit(f"accuracy: {exc}") from None
-    rows = run(Path(args.bodies), args.profile, params)
+    rows = run(Path(args.bodies), args.profile, params, sweep=args.calibrate_cv)
     if args.calibrate_cv:
-        rows = cross_validated(rows)
-    label = args.profile + (" + leave-one-body-out calibration" if args.calibrate_cv else "")
+        rows, chosen = cross_validated(rows)
+    label = args.profile + (f" + leave-one-body-out calibration (parameters chosen: {chosen})"
+                            if args.calibrate_cv else "")
     changed = ([f"config {args.config}"] if args.config else []) + list(args.set)
     text = report(rows, label + (f"`, parameters `{'; '.join(changed)}" if changed else ""))
     print(text)

@@ -9,12 +9,21 @@ per group of BMI, neck, shoulder or upper-body slope) that predicts held-out
 bodies best, and keeps an offset only where the paired t-test finds the mean
 difference significant.  Offsets are vertical, as the study's are: reference
 data are heights.
+
+Where the samples carry the heights found with other values of a method
+parameter (:attr:`Sample.variants`: the girth deviation of the back neck
+point, :func:`landmarks.neck.deviation_sweep`), the value that predicts
+held-out bodies best is chosen first and written as a parameter rule, as the
+study changed 9 % to 11 % for its thin group; the offsets are then fitted to
+the heights found with it.  Unlike an offset, a parameter moves the points
+that depend on it too (the side neck points lie on the neck line through the
+back neck point's section).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import stats
@@ -37,17 +46,29 @@ class CalibrationParams:
         max_p: an offset is kept only where the paired t-test p of its group's
             mean difference is below this (the study: 0.05).
         min_offset_mm: ...and the offset is at least this large.
+        deviation_grid: the girth deviations (step 3 of the neck) whose back
+            and side neck heights :func:`landmarks.neck.deviation_sweep`
+            records for calibration (the study: 0.09, thin group 0.11).
+        parameter_min_gain: a parameter value replaces the one the landmarks
+            were found with only where it lowers the held-out squared error of
+            the landmarks it moves by at least this fraction.
     """
 
     min_group_n: int = 3
     max_p: float = 0.05
     min_offset_mm: float = 1.0
+    deviation_grid: tuple[float, ...] = (0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25)
+    parameter_min_gain: float = 0.1
 
     def __post_init__(self) -> None:
         if self.min_group_n < 2:
             raise ParameterError(f"min_group_n must be at least 2, got {self.min_group_n}")
         if not 0 < self.max_p <= 1:
             raise ParameterError(f"max_p must be in (0, 1], got {self.max_p}")
+        if any(not 0 < v < 1 for v in self.deviation_grid):
+            raise ParameterError(f"deviation_grid values must be in (0, 1), got {self.deviation_grid}")
+        if not 0 <= self.parameter_min_gain < 1:
+            raise ParameterError(f"parameter_min_gain must be in [0, 1), got {self.parameter_min_gain}")
 
 
 @dataclass(frozen=True)
@@ -59,12 +80,21 @@ class Sample:
         groups: the algorithm's groups of the body (factor -> group).
         measured: uncorrected landmark heights found by the algorithm, mm.
         reference: reference heights, mm.
+        variants: heights found with other values of a method parameter:
+            parameter -> value -> {landmark ID: height, mm}.
     """
 
     name: str
     groups: dict
     measured: dict
     reference: dict
+    variants: dict = field(default_factory=dict)
+
+
+#: Method parameters calibration may tune, and the landmarks each one moves.
+TUNABLE: dict[str, tuple[str, ...]] = {
+    "neck.girth_deviation": ("back_neck", "side_neck_left", "side_neck_right"),
+}
 
 
 def _offsets(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> dict[str, float]:
@@ -84,12 +114,24 @@ def _offsets(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> dict[str, fl
 
 
 def _loo_error(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> float:
-    """Sum of squared residuals of each body corrected by offsets fitted without it."""
+    """Sum of squared residuals of each body corrected by offsets fitted without
+    it (as :func:`_offsets` on the other bodies; from the group sums, so each
+    held-out body costs no refit)."""
     sse = 0.0
-    for i in range(len(d)):
-        keep = np.arange(len(d)) != i
-        off = _offsets(d[keep], g[keep], p).get(str(g[i]), 0.0)
-        sse += (d[i] + off) ** 2
+    for grp in np.unique(g):
+        x = d[g == grp]
+        n = len(x) - 1  # the group without the held-out body
+        if n < p.min_group_n:
+            sse += float((x ** 2).sum())
+            continue
+        m = (x.sum() - x) / n
+        var = np.maximum((((x ** 2).sum() - x ** 2) - n * m ** 2) / (n - 1), 0.0)
+        flat = var <= 1e-12 * (1.0 + m ** 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.abs(m) / np.sqrt(var / n)
+        pval = np.where(flat, np.where(m != 0, 0.0, 1.0), 2.0 * stats.t.sf(np.where(flat, 0.0, t), n - 1))
+        off = np.where((pval < p.max_p) & (np.abs(m) >= p.min_offset_mm), -m, 0.0)
+        sse += float(((x + off) ** 2).sum())
     return sse
 
 
@@ -105,26 +147,74 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         name, description: of the profile.
 
     Returns:
-        The profile: per landmark, the offsets of the grouping that predicts
-        held-out bodies best (no rule where no offset is significant).
+        The profile: first a parameter rule for each :data:`TUNABLE` parameter
+        whose recorded value predicts held-out bodies best (where it does by
+        ``params.parameter_min_gain``), then per landmark the offsets of the
+        grouping that predicts held-out bodies best (no rule where no offset
+        is significant).
     """
     ids = landmarks or sorted({k for s in samples for k in s.measured if k in s.reference})
     rules: list[CorrectionRule] = []
+    heights = [dict(s.measured) for s in samples]
+    for par, moved in TUNABLE.items():
+        moved = tuple(k for k in moved if k in ids)
+        chosen = _choose_value(samples, par, moved, params)
+        if chosen is not None:
+            rules.append(CorrectionRule("all", "all", moved, None, par, chosen))
+            for h, s in zip(heights, samples):
+                for k in moved:
+                    h[k] = s.variants[par][chosen].get(k)
     for lid in ids:
-        rows = [s for s in samples if s.measured.get(lid) is not None and s.reference.get(lid) is not None]
+        rows = [(h, s) for h, s in zip(heights, samples) if h.get(lid) is not None and s.reference.get(lid) is not None]
         if len(rows) < params.min_group_n:
             continue
-        d = np.array([s.measured[lid] - s.reference[lid] for s in rows], dtype=float)
-        best = None
-        for grouping in GROUPINGS:
-            g = np.array(["all" if grouping == "all" else str(s.groups.get(grouping, "?")) for s in rows])
-            err = _loo_error(d, g, params)
-            if best is None or err < best[0] - 1e-9:
-                best = (err, grouping, _offsets(d, g, params))
-        _, grouping, offs = best
+        d = np.array([h[lid] - s.reference[lid] for h, s in rows], dtype=float)
+        _, grouping, offs = _best_grouping(d, [s for _, s in rows], params)
         for grp, off in sorted(offs.items()):
             rules.append(CorrectionRule(grouping, grp, (lid,), (0.0, 0.0, round(off, 2))))
     return Profile(name, description, tuple(rules))
+
+
+def _best_grouping(d: np.ndarray, rows: list[Sample], params: CalibrationParams) -> tuple[float, str, dict]:
+    """(held-out squared error, grouping, offsets) of the grouping that predicts best."""
+    best = None
+    for grouping in GROUPINGS:
+        g = np.array(["all" if grouping == "all" else str(s.groups.get(grouping, "?")) for s in rows])
+        err = _loo_error(d, g, params)
+        if best is None or err < best[0] - 1e-9:
+            best = (err, grouping, _offsets(d, g, params))
+    return best
+
+
+def _held_out_error(samples: list[Sample], heights: list[dict], moved: tuple[str, ...],
+                    params: CalibrationParams) -> float:
+    """Summed held-out squared error of ``moved`` (each with its best grouping)."""
+    total = 0.0
+    for lid in moved:
+        refs = [(h, s) for h, s in zip(heights, samples) if s.reference.get(lid) is not None]
+        rows = [(h[lid], s) for h, s in refs if h.get(lid) is not None]
+        if len(rows) < max(len(refs), params.min_group_n):  # a value that loses points is not comparable
+            return math.inf
+        d = np.array([z - s.reference[lid] for z, s in rows], dtype=float)
+        total += _best_grouping(d, [s for _, s in rows], params)[0]
+    return total
+
+
+def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], params: CalibrationParams) -> float | None:
+    """The value of ``par`` that every sample has heights for and that predicts
+    held-out bodies best, when it beats the heights found (None otherwise)."""
+    if not moved or len(samples) < params.min_group_n or not all(par in s.variants for s in samples):
+        return None
+    values = set.intersection(*(set(s.variants[par]) for s in samples))
+    base = _held_out_error(samples, [s.measured for s in samples], moved, params)
+    best_v, best_e = None, math.inf
+    for v in sorted(values):
+        e = _held_out_error(samples, [s.variants[par][v] for s in samples], moved, params)
+        if e < best_e - 1e-9:
+            best_v, best_e = v, e
+    if best_v is None or not best_e < (1.0 - params.parameter_min_gain) * base:
+        return None
+    return float(best_v)
 
 
 def profile_to_toml(profile: Profile) -> str:
@@ -141,9 +231,17 @@ def profile_to_toml(profile: Profile) -> str:
     return "\n".join(lines)
 
 
-def apply_heights(profile: Profile, groups: dict, measured: dict) -> dict:
-    """Heights corrected by the profile's offsets for a body in ``groups``."""
+def apply_heights(profile: Profile, groups: dict, measured: dict, variants: dict | None = None) -> dict:
+    """Heights corrected by the profile for a body in ``groups``: its parameter
+    rules take the heights found with their value from ``variants`` (a
+    :attr:`Sample.variants`; without it they change nothing), then its offsets."""
     out = dict(measured)
+    for r in profile.rules:
+        if r.parameter is not None and (r.factor == "all" or groups.get(r.factor) == r.group):
+            found = (variants or {}).get(r.parameter, {}).get(r.value)
+            for k in r.landmarks:
+                if found is not None and found.get(k) is not None:
+                    out[k] = found[k]
     for r in profile.rules:
         if r.offset_mm is None or not (r.factor == "all" or groups.get(r.factor) == r.group):
             continue

@@ -49,6 +49,7 @@ class NeckResult:
     neck_line: SectionCurve | None = None
     min_girth_mm: float | None = None
     tilt_deg: float | None = None
+    minimum: "MinimumGirth | None" = None
 
 
 def _best_plane(points: np.ndarray) -> Plane:
@@ -108,19 +109,20 @@ def _temporary_sides(low: SectionCurve, p: NeckParams) -> tuple[np.ndarray, np.n
     return extreme(low, (1.0, 0.0, 0.0)), extreme(low, (-1.0, 0.0, 0.0))
 
 
-def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
-              tol: float = ConfidenceParams.flat_tolerance_mm) -> NeckResult:
-    """Find back neck, front neck and side neck points and the neck line.
+@dataclass(frozen=True, eq=False)
+class MinimumGirth:
+    """Steps 1-2: the minimum-girth horizontal section and the tilted minimum."""
 
-    Args:
-        body: the sections of the scan.
-        p: neck parameters.
-        deviation: girth deviation for the back neck point (defaults to
-            ``p.girth_deviation``; group corrections pass the thin group's).
-        tol: criterion tolerance of the reported height ranges, mm.
-    """
-    dev = p.girth_deviation if deviation is None else deviation
-    ids = ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
+    index: int
+    horizontal: SectionCurve
+    centre: np.ndarray
+    tilted: SectionCurve
+    girth_mm: float
+    tilt_deg: float
+
+
+def minimum_girth(body: Body, p: NeckParams) -> MinimumGirth | None:
+    """Steps 1-2 (None when the search range holds no neck section)."""
     top = body.scan.stature
     lo, hi = top - p.search_from_top_mm[1], top - p.search_from_top_mm[0]
     idx = [i for i, z in enumerate(body.heights) if lo <= z <= hi and body.stack[i].torso is not None]
@@ -132,7 +134,7 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
     cands = [(i, body.torso(i)) for i in idx]
     cands = [(i, c) for i, c in cands if c is not None]
     if not cands:
-        return NeckResult({k: Landmark.missing(k, "no neck sections in the search range") for k in ids})
+        return None
     # step 1: minimum-girth horizontal section
     i0, c0 = min(cands, key=lambda t: t[1].girth)
     z0 = float(body.heights[i0])
@@ -146,15 +148,41 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
         c = body.curve(Plane.tilted(cen, float(a)), z_lo, z_hi, cen, reach)
         if c is not None and best_g > c.girth > p.min_tilted_fraction * c0.girth:
             best, best_g, best_a = c, c.girth, float(a)
-    # step 3: lowest horizontal section within the girth deviation
-    low = c0
-    ref_g = best_g if p.deviation_reference == "tilted" else c0.girth
+    return MinimumGirth(i0, c0, cen, best, float(best_g), best_a)
+
+
+def _lowest_within(body: Body, m: MinimumGirth, p: NeckParams, dev: float) -> SectionCurve:
+    """Step 3: the lowest horizontal section within ``dev`` of the minimum girth."""
+    low = m.horizontal
+    ref_g = m.girth_mm if p.deviation_reference == "tilted" else m.horizontal.girth
     steps = int(p.deviation_search_mm / max(body.heights[1] - body.heights[0], 1e-9)) if len(body.heights) > 1 else 0
-    for k in range(i0 - 1, max(-1, i0 - 1 - steps), -1):
+    for k in range(m.index - 1, max(-1, m.index - 1 - steps), -1):
         c = body.torso(k)
         if c is None or (c.girth - ref_g) / ref_g >= dev:
             break
         low = c
+    return low
+
+
+def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
+              tol: float = ConfidenceParams.flat_tolerance_mm, minimum: MinimumGirth | None = None) -> NeckResult:
+    """Find back neck, front neck and side neck points and the neck line.
+
+    Args:
+        body: the sections of the scan.
+        p: neck parameters.
+        deviation: girth deviation for the back neck point (defaults to
+            ``p.girth_deviation``; group corrections pass the thin group's).
+        tol: criterion tolerance of the reported height ranges, mm.
+        minimum: steps 1-2 already done with ``p`` (:func:`minimum_girth`).
+    """
+    dev = p.girth_deviation if deviation is None else deviation
+    ids = ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
+    m = minimum if minimum is not None else minimum_girth(body, p)
+    if m is None:
+        return NeckResult({k: Landmark.missing(k, "no neck sections in the search range") for k in ids})
+    cen, best, best_g, best_a = m.centre, m.tilted, m.girth_mm, m.tilt_deg
+    low = _lowest_within(body, m, p, dev)
     back = midline_points(low, float(cen[0]))[1]
     if back is None:
         back = extreme(low, (0.0, 1.0, 0.0))
@@ -215,4 +243,25 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
     except (ValueError, AttributeError, np.linalg.LinAlgError) as exc:
         for side in ("left", "right"):
             out[f"side_neck_{side}"] = Landmark.missing(f"side_neck_{side}", f"no neck line ({exc})")
-    return NeckResult(out, best, neck_line, best_g, best_a)
+    return NeckResult(out, best, neck_line, best_g, best_a, m)
+
+
+#: The landmarks that the girth deviation (step 3) moves.
+DEVIATION_LANDMARKS = ("back_neck", "side_neck_left", "side_neck_right")
+
+
+def deviation_sweep(body: Body, p: NeckParams, values, tol: float = ConfidenceParams.flat_tolerance_mm,
+                    minimum: MinimumGirth | None = None) -> dict[float, dict[str, float]]:
+    """Heights of the back and side neck points for each girth deviation in
+    ``values``: the data :func:`landmarks.calibrate.calibrate` chooses the
+    deviation from (the study tuned it so for its thin group).
+
+    Returns:
+        deviation -> {landmark ID: canonical height, mm} (points not found left out).
+    """
+    m = minimum if minimum is not None else minimum_girth(body, p)
+    out: dict[float, dict[str, float]] = {}
+    for v in values:
+        lm = find_neck(body, p, float(v), tol, m).landmarks if m is not None else {}
+        out[float(v)] = {k: float(lm[k].position[2]) for k in DEVIATION_LANDMARKS if k in lm and lm[k].found}
+    return out

@@ -142,7 +142,10 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         if r.parameter is None:
             continue
         p2 = params.with_overrides({r.parameter: r.value})
-        again = find_neck(body, p2.neck, p2.neck.girth_deviation, tol).landmarks if r.parameter.startswith("neck.") else {}
+        # steps 1-2 do not depend on the girth deviation: reuse them when only it changes
+        same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
+        again = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol, neck.minimum if same else None)
+                 .landmarks if r.parameter.startswith("neck.") else {})
         for k in r.landmarks:
             if k in again and again[k].found and lm[k].found:
                 new, old = np.asarray(again[k].position), np.asarray(lm[k].position)

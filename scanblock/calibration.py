@@ -1,5 +1,11 @@
 """``scanblock calibrate``: a correction profile for your scanner from landmark
-files and reference heights (your measurers' or a survey's)."""
+files or scans and reference heights (your measurers' or a survey's).
+
+Landmark files give offsets only.  Scans are landmarked here, and their back
+and side neck points are also found with every girth deviation of
+``CalibrationParams.deviation_grid``, so the profile can set the deviation
+that fits your reference (as the study did for its thin group) where that
+predicts better than offsets alone."""
 
 from __future__ import annotations
 
@@ -10,9 +16,13 @@ from pathlib import Path
 import numpy as np
 
 from landmarks.calibrate import CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml
+from landmarks.neck import deviation_sweep
 from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
-from surfacing import ParameterError, ScanNotFoundError
+from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
+
+#: Files taken as scans (CSV and TXT point clouds are not: a CSV is more likely a table).
+SCAN_SUFFIXES = tuple("." + f for f in MESH_FORMATS + ("xyz", "pts"))
 
 from .output import write_text
 
@@ -30,6 +40,21 @@ def landmark_files(inputs: list[str | os.PathLike]) -> list[Path]:
         else:
             raise ScanNotFoundError(f"{p}: no such file or folder")
     return out
+
+
+def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample | None:
+    """A scan's uncorrected heights, groups and girth-deviation variants (None
+    when its stem is no reference ID)."""
+    from landmarks import find_landmarks
+    from surfacing import prepare_scan
+
+    if path.stem not in ids:
+        return None
+    res = find_landmarks(prepare_scan(path), profile="none")
+    z = {k: float(l.position[2]) for k, l in res.landmarks.items() if l.found}
+    tol = res.params.confidence.flat_tolerance_mm
+    sweep = deviation_sweep(res.body, res.params.neck, params.deviation_grid, tol)
+    return Sample(path.stem, dict(res.factors.groups), z, {}, {"neck.girth_deviation": sweep})
 
 
 def read_sample(path: Path, ids: set[str]) -> Sample | None:
@@ -57,7 +82,8 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     """Calibrate a profile and write it as TOML.
 
     Args:
-        inputs: landmark JSON files or folders of them.
+        inputs: landmark JSON files or folders of them, or scan files (named
+            by their stem; these also tune the girth deviation).
         reference: CSV, one row per subject (IDs: scan file stems), one column
             per landmark ID with its reference height above the floor.
         out: the profile file to write.
@@ -75,11 +101,12 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     if not cols:
         raise ParameterError(f"{reference}: no landmark columns (expected IDs such as back_neck, bust_left)")
     samples = []
-    for f in landmark_files(inputs):
-        s = read_sample(f, set(table.values))
+    scans = [Path(i) for i in inputs if Path(i).is_file() and Path(i).suffix.lower() in SCAN_SUFFIXES]
+    for f in scans + landmark_files([i for i in inputs if Path(i) not in scans]):
+        s = scan_sample(f, set(table.values), params) if f in scans else read_sample(f, set(table.values))
         if s is not None:
             ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}
-            samples.append(Sample(s.name, s.groups, s.measured, ref))
+            samples.append(Sample(s.name, s.groups, s.measured, ref, s.variants))
     if len(samples) < params.min_group_n:
         raise ParameterError(f"only {len(samples)} landmark files match subjects of {reference}; "
                              f"calibration needs at least {params.min_group_n}")
@@ -94,8 +121,9 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         if not rows:
             continue
         d0 = np.array([s.measured[lid] - s.reference[lid] for s in rows])
-        d1 = np.array([apply_heights(prof, s.groups, s.measured)[lid] - s.reference[lid] for s in rows])
-        rules = ", ".join(f"{r.factor}={r.group} {r.offset_mm[2]:+.1f}" for r in prof.rules if lid in r.landmarks)
+        d1 = np.array([apply_heights(prof, s.groups, s.measured, s.variants)[lid] - s.reference[lid] for s in rows])
+        rules = ", ".join(f"{r.factor}={r.group} {r.offset_mm[2]:+.1f}" if r.offset_mm is not None
+                          else f"{r.parameter} = {r.value:g}" for r in prof.rules if lid in r.landmarks)
         sd = (lambda x: f"{np.std(x, ddof=1):.1f}" if len(x) > 1 else "-")
         lines.append(f"| {lid} | {len(rows)} | {d0.mean():+.1f} | {sd(d0)} | {rules or 'none'} | "
                      f"{d1.mean():+.1f} | {sd(d1)} |")

@@ -126,10 +126,12 @@ def _parser() -> argparse.ArgumentParser:
                    help="bodice block files per scan: comma list of dxf, step, svg, pdf, or none (default %(default)s)")
 
     p = sub.add_parser("calibrate", help="a correction profile for your scanner from reference landmark heights",
-                       description="Compare landmark files (scanblock landmarks/batch output) with reference heights "
-                                   "and write a profile of the significant per-group offsets, as the study derived "
-                                   "its corrections; pass it to --profile.")
-    p.add_argument("inputs", nargs="+", help="landmark JSON files or folders of them")
+                       description="Compare landmark files (scanblock landmarks/batch output) or scans with reference "
+                                   "heights and write a profile of the significant per-group offsets, as the study "
+                                   "derived its corrections; pass it to --profile. Scans (slower: they are landmarked "
+                                   "here) also tune the back neck's girth deviation.")
+    p.add_argument("inputs", nargs="+",
+                   help="landmark JSON files or folders of them, or scan files (ID: the file's stem)")
     p.add_argument("--reference", required=True,
                    help="CSV, one row per subject (ID: the scan file's stem), one column per landmark ID "
                         "holding its height above the floor")

@@ -106,3 +106,115 @@ def test_cli_calibrate_user_errors(tmp_path, sample_paths):
     ref.write_text("subject,height\nx,1\n")
     r = _run("calibrate", tmp_path / "lm", "--reference", ref, "--out", tmp_path / "p.toml")
     assert r.returncode == 2 and "no landmark columns" in r.stderr
+
+
+def _variant_samples(best=0.17, seed=2):
+    """Heights found with several girth deviations: the one at ``best`` is
+    the reference plus a constant 3 mm, the others scatter by 8 mm."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(12):
+        ref = {k: 1360.0 + rng.normal(0, 20) for k in ("back_neck", "side_neck_left", "side_neck_right")}
+        ref["bust_left"] = 1150.0 + rng.normal(0, 20)
+        var = {}
+        for v in (0.09, 0.13, 0.17, 0.21):
+            sd = 0.3 if v == best else 8.0
+            var[v] = {k: ref[k] + 3.0 + rng.normal(0, sd) for k in ("back_neck", "side_neck_left", "side_neck_right")}
+        meas = {**var[0.09], "bust_left": ref["bust_left"] + rng.normal(0, 1)}
+        out.append(Sample(f"v{i}", {"bmi": "normal"}, meas, ref, {"neck.girth_deviation": var}))
+    return out
+
+
+def test_the_girth_deviation_that_predicts_best_is_chosen_and_applied():
+    samples = _variant_samples()
+    prof = calibrate(samples)
+    par = [r for r in prof.rules if r.parameter is not None]
+    assert len(par) == 1 and par[0].parameter == "neck.girth_deviation" and par[0].value == 0.17
+    assert set(par[0].landmarks) == {"back_neck", "side_neck_left", "side_neck_right"}
+    # the offsets are fitted to the heights found with 0.17: the constant 3 mm
+    offs = {r.landmarks[0]: r.offset_mm[2] for r in prof.rules if r.offset_mm is not None}
+    assert offs["back_neck"] == pytest.approx(-3.0, abs=0.5)
+    for s in _variant_samples(seed=3):
+        z = apply_heights(prof, s.groups, s.measured, s.variants)
+        assert abs(z["side_neck_left"] - s.reference["side_neck_left"]) < 1.5
+        # without the variants the parameter rule cannot move the heights
+        assert apply_heights(prof, s.groups, s.measured)["back_neck"] == pytest.approx(s.measured["back_neck"] - 3.0,
+                                                                                       abs=0.6)
+    # no value better than the heights found: no parameter rule
+    flat = [Sample(s.name, s.groups, s.measured, s.reference,
+                   {"neck.girth_deviation": {v: s.measured for v in (0.09, 0.13)}}) for s in samples]
+    assert not [r for r in calibrate(flat).rules if r.parameter is not None]
+    # the rule survives the TOML round trip
+    f = profile_to_toml(prof)
+    assert 'parameter = "neck.girth_deviation"' in f and "value = 0.17" in f
+
+
+def test_deviation_sweep_follows_step_3(average_path):
+    from landmarks.neck import deviation_sweep, minimum_girth
+
+    res = find_landmarks(prepare_scan(average_path))
+    body, p = res.body, res.params.neck
+    values = (0.05, 0.09, 0.13, 0.17, 0.21)
+    sweep = deviation_sweep(body, p, values)
+    # at the method's own deviation the sweep repeats the landmarks found
+    for k in ("back_neck", "side_neck_left", "side_neck_right"):
+        assert sweep[0.09][k] == pytest.approx(res.landmarks[k].position[2], abs=1e-6)
+    m = minimum_girth(body, p)
+    girth = {round(float(z), 3): c.girth for z, c in ((body.heights[i], body.torso(i)) for i in range(m.index + 1))
+             if c is not None}
+    dz = float(body.heights[1] - body.heights[0])
+    for v in values:
+        z = sweep[v]["back_neck"]
+        # the back neck's section is within v of the minimum girth (or is the
+        # step-1 section itself, where even that one is not), the one below it is not
+        zs = min(girth, key=lambda h: abs(h - z))
+        assert abs(zs - z) < 0.5 * dz
+        assert (girth[zs] - m.girth_mm) / m.girth_mm < v or zs == round(float(body.heights[m.index]), 3)
+        below = round(zs - dz, 3)
+        assert below not in girth or (girth[below] - m.girth_mm) / m.girth_mm >= v
+    zb = [sweep[v]["back_neck"] for v in values]
+    assert all(a >= b for a, b in zip(zb, zb[1:])) and zb[0] > zb[-1]
+
+
+def test_cli_calibrates_the_girth_deviation_from_scans(sample_paths, tmp_path):
+    from landmarks.neck import deviation_sweep
+
+    # reference: the back and side neck points that a 17 % deviation finds
+    ref = tmp_path / "ref.csv"
+    rows = []
+    for p in sample_paths:
+        res = find_landmarks(prepare_scan(p))
+        z = deviation_sweep(res.body, res.params.neck, (0.17,))[0.17]
+        rows.append([p.stem] + [f"{z[k]:.3f}" for k in ("back_neck", "side_neck_left", "side_neck_right")])
+    with open(ref, "w", newline="") as fh:
+        csv.writer(fh).writerows([["subject", "back_neck", "side_neck_left", "side_neck_right"]] + rows)
+    out = tmp_path / "scanner.toml"
+    r = _run("calibrate", *sample_paths, "--reference", ref, "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert "neck.girth_deviation = 0.17" in r.stdout
+    res = find_landmarks(prepare_scan(sample_paths[0]), profile=str(out))
+    want = {k: float(v) for k, v in zip(("back_neck", "side_neck_left", "side_neck_right"), rows[0][1:])}
+    for k, z in want.items():
+        assert res.landmarks[k].position[2] == pytest.approx(z, abs=0.01)
+        assert res.landmarks[k].uncorrected is not None
+
+
+def test_held_out_error_from_group_sums_equals_refitting_without_each_body():
+    from landmarks.calibrate import _loo_error, _offsets
+
+    def refit(d, g, p):
+        sse = 0.0
+        for i in range(len(d)):
+            keep = np.arange(len(d)) != i
+            sse += (d[i] + _offsets(d[keep], g[keep], p).get(str(g[i]), 0.0)) ** 2
+        return sse
+
+    rng = np.random.default_rng(0)
+    for trial in range(60):
+        n = int(rng.integers(3, 30))
+        d = rng.normal(rng.normal(0, 3), rng.uniform(0.1, 5), n)
+        if trial % 10 == 0:
+            d[:] = 2.0  # no spread: the t-test is decided by the mean alone
+        g = np.array([str(x) for x in rng.integers(0, 3, n)])
+        p = CalibrationParams(min_group_n=int(rng.integers(2, 5)))
+        assert _loo_error(d, g, p) == pytest.approx(refit(d, g, p), rel=1e-9, abs=1e-9)
