@@ -156,13 +156,14 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
     ids = landmarks or sorted({k for s in samples for k in s.measured if k in s.reference})
     rules: list[CorrectionRule] = []
     heights = [dict(s.measured) for s in samples]
-    for par, moved in TUNABLE.items():
-        moved = tuple(k for k in moved if k in ids)
-        chosen = _choose_value(samples, par, moved, params)
+    for par, dependent in TUNABLE.items():
+        # chosen on the points with references, applied to every point it moves
+        # (both side neck points stay on one neck line)
+        chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params)
         if chosen is not None:
-            rules.append(CorrectionRule("all", "all", moved, None, par, chosen))
+            rules.append(CorrectionRule("all", "all", dependent, None, par, chosen))
             for h, s in zip(heights, samples):
-                for k in moved:
+                for k in dependent:
                     h[k] = s.variants[par][chosen].get(k)
     for lid in ids:
         rows = [(h, s) for h, s in zip(heights, samples) if h.get(lid) is not None and s.reference.get(lid) is not None]

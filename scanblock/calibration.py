@@ -108,12 +108,23 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
             ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}
             samples.append(Sample(s.name, s.groups, s.measured, ref, s.variants))
     if len(samples) < params.min_group_n:
-        raise ParameterError(f"only {len(samples)} landmark files match subjects of {reference}; "
+        raise ParameterError(f"only {len(samples)} landmark files or scans match subjects of {reference}; "
                              f"calibration needs at least {params.min_group_n}")
     prof = calibrate(samples, cols, params, name or Path(out).stem,
                      f"calibrated on {len(samples)} subjects against {Path(reference).name}")
     write_text(out, profile_to_toml(prof))
+    par = [r for r in prof.rules if r.parameter is not None]
+    if par:
+        tuned = "; ".join(f"{r.parameter} = {r.value:g}" for r in par)
+    elif all(s.variants for s in samples):
+        from landmarks import NeckParams
+
+        tuned = (f"none (no girth deviation predicts better than the {NeckParams().girth_deviation:.0%} "
+                 "the points were found with)")
+    else:
+        tuned = "none (the girth deviation is tuned only when every input is a scan)"
     lines = [f"# Calibration profile {prof.name!r} ({len(samples)} subjects)", "",
+             f"Parameters set: {tuned}", "",
              "| landmark | n | mean dif before | SD before | rules | mean dif after | SD after |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
     for lid in cols:

@@ -144,6 +144,9 @@ def test_the_girth_deviation_that_predicts_best_is_chosen_and_applied():
     flat = [Sample(s.name, s.groups, s.measured, s.reference,
                    {"neck.girth_deviation": {v: s.measured for v in (0.09, 0.13)}}) for s in samples]
     assert not [r for r in calibrate(flat).rules if r.parameter is not None]
+    # chosen on the back neck alone, the rule still moves the side neck points with it
+    only = [r for r in calibrate(samples, ["back_neck"]).rules if r.parameter is not None]
+    assert only[0].value == 0.17 and set(only[0].landmarks) == set(par[0].landmarks)
     # the rule survives the TOML round trip
     f = profile_to_toml(prof)
     assert 'parameter = "neck.girth_deviation"' in f and "value = 0.17" in f
