@@ -21,10 +21,10 @@ from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
 from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
 
+from .output import write_text
+
 #: Files taken as scans (CSV and TXT point clouds are not: a CSV is more likely a table).
 SCAN_SUFFIXES = tuple("." + f for f in MESH_FORMATS + ("xyz", "pts"))
-
-from .output import write_text
 
 
 def landmark_files(inputs: list[str | os.PathLike]) -> list[Path]:
@@ -40,6 +40,24 @@ def landmark_files(inputs: list[str | os.PathLike]) -> list[Path]:
         else:
             raise ScanNotFoundError(f"{p}: no such file or folder")
     return out
+
+
+def calibration_inputs(inputs: list[str | os.PathLike]) -> tuple[list[Path], list[Path]]:
+    """(scans, landmark files): scan files given, landmark files given or
+    under the folders given, and the scans under a folder that holds no
+    landmark file."""
+    scans: list[Path] = []
+    files: list[Path] = []
+    for i in inputs:
+        p = Path(i)
+        if p.is_file() and p.suffix.lower() in SCAN_SUFFIXES:
+            scans.append(p)
+            continue
+        found = landmark_files([p])
+        if p.is_dir() and not found:
+            scans += sorted(q for q in p.rglob("*") if q.is_file() and q.suffix.lower() in SCAN_SUFFIXES)
+        files += found
+    return scans, files
 
 
 def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample | None:
@@ -82,8 +100,9 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     """Calibrate a profile and write it as TOML.
 
     Args:
-        inputs: landmark JSON files or folders of them, or scan files (named
-            by their stem; these also tune the girth deviation).
+        inputs: landmark JSON files or folders of them, or scan files or a
+            folder of them (named by their stem; these also tune the girth
+            deviation).
         reference: CSV, one row per subject (IDs: scan file stems), one column
             per landmark ID with its reference height above the floor.
         out: the profile file to write.
@@ -101,8 +120,8 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     if not cols:
         raise ParameterError(f"{reference}: no landmark columns (expected IDs such as back_neck, bust_left)")
     samples = []
-    scans = [Path(i) for i in inputs if Path(i).is_file() and Path(i).suffix.lower() in SCAN_SUFFIXES]
-    for f in scans + landmark_files([i for i in inputs if Path(i) not in scans]):
+    scans, files = calibration_inputs(inputs)
+    for f in scans + files:
         s = scan_sample(f, set(table.values), params) if f in scans else read_sample(f, set(table.values))
         if s is not None:
             ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}

@@ -131,7 +131,8 @@ def _parser() -> argparse.ArgumentParser:
                                    "derived its corrections; pass it to --profile. Scans (slower: they are landmarked "
                                    "here) also tune the back neck's girth deviation.")
     p.add_argument("inputs", nargs="+",
-                   help="landmark JSON files or folders of them, or scan files (ID: the file's stem)")
+                   help="landmark JSON files or folders of them, or scans or a folder of them "
+                        "(ID: the file's stem)")
     p.add_argument("--reference", required=True,
                    help="CSV, one row per subject (ID: the scan file's stem), one column per landmark ID "
                         "holding its height above the floor")

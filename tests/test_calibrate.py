@@ -221,3 +221,20 @@ def test_held_out_error_from_group_sums_equals_refitting_without_each_body():
         g = np.array([str(x) for x in rng.integers(0, 3, n)])
         p = CalibrationParams(min_group_n=int(rng.integers(2, 5)))
         assert _loo_error(d, g, p) == pytest.approx(refit(d, g, p), rel=1e-9, abs=1e-9)
+
+
+def test_calibration_inputs_split_scans_from_landmark_files(tmp_path, sample_paths):
+    from scanblock.calibration import calibration_inputs
+
+    scans = tmp_path / "scans"
+    (scans / "sub").mkdir(parents=True)
+    (scans / "a.ply").write_bytes(sample_paths[0].read_bytes())
+    (scans / "sub" / "b.stl").write_text("solid x\nendsolid x\n")
+    (scans / "heights.csv").write_text("subject,back_neck\na,1\n")      # a table, not a point cloud
+    lm = tmp_path / "lm"
+    lm.mkdir()
+    (lm / "a.json").write_text("{}")
+    (lm / "a.ply").write_text("ply")                                    # beside landmark files: not a scan
+    got_scans, got_files = calibration_inputs([scans, lm, sample_paths[1]])
+    assert got_scans == [scans / "a.ply", scans / "sub" / "b.stl", sample_paths[1]]
+    assert got_files == [lm / "a.json"]
