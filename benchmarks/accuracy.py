@@ -79,13 +79,14 @@ def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(
         th = truth_heights(tc)
         found = {k: l.found for k, l in res.landmarks.items()}
         alg = {k: np.asarray(l.position) for k, l in res.landmarks.items() if l.found}
+        raw = {k: float((l.uncorrected or l.position)[2]) for k, l in res.landmarks.items() if l.found}
         ranges = {k: l.height_range for k, l in res.landmarks.items() if l.height_range is not None}
         groups = dict(b.get("groups", {}))
         groups["input"] = "point cloud" if "point" in str(b.get("kind", "")) else "mesh"
         rows.append({"name": b["name"], "groups": groups, "kind": b.get("kind", ""),
                      "corruption": b.get("corruption"), "found": found, "alg": alg, "ranges": ranges, "truth": tc,
                      "truth_z": th, "seconds": dt, "bmi_group": res.factors.groups.get("bmi"),
-                     "alg_groups": dict(res.factors.groups), "variants": variants})
+                     "alg_groups": dict(res.factors.groups), "variants": variants, "uncorrected_z": raw})
     return rows
 
 
@@ -165,8 +166,9 @@ def cross_validated(rows: list[dict]) -> tuple[list[dict], str]:
 
     ok = [r for r in rows if "error" not in r]
     base = [r["name"].split("__")[0] for r in ok]
-    samples = [Sample(r["name"], r["alg_groups"], {k: float(v[2]) for k, v in r["alg"].items()}, r["truth_z"],
-                      r.get("variants", {})) for r in ok]
+    # calibration starts from the uncorrected heights (as `scanblock calibrate`),
+    # whatever profile the run applied
+    samples = [Sample(r["name"], r["alg_groups"], r["uncorrected_z"], r["truth_z"], r.get("variants", {})) for r in ok]
     out, chosen = [], defaultdict(int)
     profiles: dict[str, object] = {}
     for i, r in enumerate(ok):

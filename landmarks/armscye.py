@@ -164,9 +164,11 @@ def _lowest_near(arm: SectionCurve, ax0: np.ndarray, sgn: float, medial_mm: floa
 
 def back_line_slope(body: Body, z_axilla: float, p: ArmscyeParams) -> float | None:
     """dy/dz of the centre back below the armpit: a straight line through the
-    back-most points, within ``fold_back_line_half_width_mm`` of each section's
-    centre, of the stack sections ``fold_back_line_span_mm`` below the axilla
-    (negative where the back leans forward going up)."""
+    back-most points, within ``fold_back_line_half_width_mm`` of the canonical
+    mid-sagittal plane x = 0 (the torso's centre, not moved by an arm merged on
+    one side), of the stack sections ``fold_back_line_span_mm`` below the
+    axilla (negative where the back leans forward going up; None with fewer
+    than three such sections)."""
     lo, hi = z_axilla - p.fold_back_line_span_mm[1], z_axilla - p.fold_back_line_span_mm[0]
     zs, ys = [], []
     for i in np.flatnonzero((body.heights >= lo) & (body.heights <= hi)):
@@ -174,7 +176,7 @@ def back_line_slope(body: Body, z_axilla: float, p: ArmscyeParams) -> float | No
         if loop is None:
             continue
         q = loop.points  # horizontal plane: local (u, v) = world (x, y)
-        near = np.abs(q[:, 0] - q[:, 0].mean()) <= p.fold_back_line_half_width_mm
+        near = np.abs(q[:, 0]) <= p.fold_back_line_half_width_mm
         if near.any():
             zs.append(body.heights[i])
             ys.append(q[near, 1].max())
@@ -280,10 +282,13 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         for k in _IDS[2:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "the armscye width never settles")
         return ArmscyeResult(out, arm, tuple(ax0))
+    lean_note = (("no centre back below the armpit to measure the lean from: back fold measured in world y",)
+                 if p.fold_back_reference == "back_line" and slope is None else ())
     for name, pt in (("front_axilla_fold", fold[0]), ("back_axilla_fold", fold[1])):
         how = ("end of the first transverse line widening < " if p.fold_mode == "width"
                else "first transverse line whose end moves < half of ")
-        out[f"{name}_{side}"] = Landmark.at(f"{name}_{side}", pt, f"{how}{p.fold_threshold_mm} mm")
+        out[f"{name}_{side}"] = Landmark.at(f"{name}_{side}", pt, f"{how}{p.fold_threshold_mm} mm",
+                                            lean_note if name == "back_axilla_fold" else ())
     for name, fpt, pick in (("front_mid_axilla", fold[0], np.argmin), ("back_mid_axilla", fold[1], np.argmax)):
         zm = 0.5 * (sh[2] + fpt[2])
         us = points_at(arm, 2, zm)

@@ -31,6 +31,7 @@ from scipy import stats
 from surfacing import ParameterError
 
 from .corrections import CorrectionRule, Profile
+from .neck import DEVIATION_LANDMARKS
 from .paramfile import toml_value as q
 
 #: Groupings a landmark's offsets may follow ("all": one offset for every body).
@@ -65,6 +66,8 @@ class CalibrationParams:
             raise ParameterError(f"min_group_n must be at least 2, got {self.min_group_n}")
         if not 0 < self.max_p <= 1:
             raise ParameterError(f"max_p must be in (0, 1], got {self.max_p}")
+        if not self.deviation_grid or len(set(self.deviation_grid)) != len(self.deviation_grid):
+            raise ParameterError(f"deviation_grid needs distinct values, got {self.deviation_grid}")
         if any(not 0 < v < 1 for v in self.deviation_grid):
             raise ParameterError(f"deviation_grid values must be in (0, 1), got {self.deviation_grid}")
         if not 0 <= self.parameter_min_gain < 1:
@@ -93,7 +96,7 @@ class Sample:
 
 #: Method parameters calibration may tune, and the landmarks each one moves.
 TUNABLE: dict[str, tuple[str, ...]] = {
-    "neck.girth_deviation": ("back_neck", "side_neck_left", "side_neck_right"),
+    "neck.girth_deviation": DEVIATION_LANDMARKS,
 }
 
 
@@ -163,8 +166,9 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         if chosen is not None:
             rules.append(CorrectionRule("all", "all", dependent, None, par, chosen))
             for h, s in zip(heights, samples):
-                for k in dependent:
-                    h[k] = s.variants[par][chosen].get(k)
+                for k in dependent:  # as the pipeline: only points found both ways move
+                    if h.get(k) is not None and s.variants[par][chosen].get(k) is not None:
+                        h[k] = s.variants[par][chosen][k]
     for lid in ids:
         rows = [(h, s) for h, s in zip(heights, samples) if h.get(lid) is not None and s.reference.get(lid) is not None]
         if len(rows) < params.min_group_n:
@@ -189,14 +193,19 @@ def _best_grouping(d: np.ndarray, rows: list[Sample], params: CalibrationParams)
 
 def _held_out_error(samples: list[Sample], heights: list[dict], moved: tuple[str, ...],
                     params: CalibrationParams) -> float:
-    """Summed held-out squared error of ``moved`` (each with its best grouping)."""
+    """Summed held-out squared error of ``moved`` over the samples that have
+    both a reference and a measured height for it (each landmark with its best
+    grouping); infinite where ``heights`` lack one of those points (a value
+    that loses points is not comparable)."""
     total = 0.0
     for lid in moved:
-        refs = [(h, s) for h, s in zip(heights, samples) if s.reference.get(lid) is not None]
-        rows = [(h[lid], s) for h, s in refs if h.get(lid) is not None]
-        if len(rows) < max(len(refs), params.min_group_n):  # a value that loses points is not comparable
+        rows = [(h, s) for h, s in zip(heights, samples)
+                if s.reference.get(lid) is not None and s.measured.get(lid) is not None]
+        if len(rows) < params.min_group_n:
+            continue
+        if any(h.get(lid) is None for h, _ in rows):
             return math.inf
-        d = np.array([z - s.reference[lid] for z, s in rows], dtype=float)
+        d = np.array([h[lid] - s.reference[lid] for h, s in rows], dtype=float)
         total += _best_grouping(d, [s for _, s in rows], params)[0]
     return total
 
@@ -208,6 +217,8 @@ def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], param
         return None
     values = set.intersection(*(set(s.variants[par]) for s in samples))
     base = _held_out_error(samples, [s.measured for s in samples], moved, params)
+    if not math.isfinite(base) or base == 0.0:
+        return None
     best_v, best_e = None, math.inf
     for v in sorted(values):
         e = _held_out_error(samples, [s.variants[par][v] for s in samples], moved, params)
@@ -240,8 +251,8 @@ def apply_heights(profile: Profile, groups: dict, measured: dict, variants: dict
     for r in profile.rules:
         if r.parameter is not None and (r.factor == "all" or groups.get(r.factor) == r.group):
             found = (variants or {}).get(r.parameter, {}).get(r.value)
-            for k in r.landmarks:
-                if found is not None and found.get(k) is not None:
+            for k in r.landmarks:  # as the pipeline: only points found both ways move
+                if found is not None and found.get(k) is not None and out.get(k) is not None:
                     out[k] = found[k]
     for r in profile.rules:
         if r.offset_mm is None or not (r.factor == "all" or groups.get(r.factor) == r.group):

@@ -142,7 +142,7 @@ class ArmscyeParams:
         fold_back_line_span_mm: (from, to) depth below the axilla of the stack
             sections whose back-most points near the centre line give that slope.
         fold_back_line_half_width_mm: those points lie within this distance of
-            the section's centre in x (not an arm's back where the arms touch).
+            the mid-sagittal plane (not an arm's back where the arms touch).
         armscye_below_mm, armscye_above_mm: the armscye section is cut from
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
@@ -198,6 +198,8 @@ class ArmscyeParams:
         lo, hi = self.fold_back_line_span_mm
         if not 0 <= lo < hi:
             raise ParameterError("armscye.fold_back_line_span_mm must be (from, to) with 0 <= from < to")
+        if self.fold_back_line_half_width_mm <= 0:
+            raise ParameterError("armscye.fold_back_line_half_width_mm must be positive")
         if self.fold_confirm_steps < 1:
             raise ParameterError("armscye.fold_confirm_steps must be at least 1")
 

@@ -62,7 +62,9 @@ def calibration_inputs(inputs: list[str | os.PathLike]) -> tuple[list[Path], lis
 
 def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample | None:
     """A scan's uncorrected heights, groups and girth-deviation variants (None
-    when its stem is no reference ID)."""
+    when its stem is no reference ID).  The scan is landmarked as
+    ``scanblock landmarks`` does with its defaults: units, up and facing
+    detected, default method parameters, no profile."""
     from landmarks import find_landmarks
     from surfacing import prepare_scan
 
@@ -135,13 +137,15 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     par = [r for r in prof.rules if r.parameter is not None]
     if par:
         tuned = "; ".join(f"{r.parameter} = {r.value:g}" for r in par)
-    elif all(s.variants for s in samples):
+    elif not all(s.variants for s in samples):
+        tuned = "none (the girth deviation is tuned only when every input is a scan)"
+    elif not {"back_neck", "side_neck_left", "side_neck_right"} & set(cols):
+        tuned = "none (the reference has no back or side neck heights to tune the girth deviation on)"
+    else:
         from landmarks import NeckParams
 
         tuned = (f"none (no girth deviation predicts better than the {NeckParams().girth_deviation:.0%} "
                  "the points were found with)")
-    else:
-        tuned = "none (the girth deviation is tuned only when every input is a scan)"
     lines = [f"# Calibration profile {prof.name!r} ({len(samples)} subjects)", "",
              f"Parameters set: {tuned}", "",
              "| landmark | n | mean dif before | SD before | rules | mean dif after | SD after |",

@@ -129,7 +129,8 @@ def _parser() -> argparse.ArgumentParser:
                        description="Compare landmark files (scanblock landmarks/batch output) or scans with reference "
                                    "heights and write a profile of the significant per-group offsets, as the study "
                                    "derived its corrections; pass it to --profile. Scans (slower: they are landmarked "
-                                   "here) also tune the back neck's girth deviation.")
+                                   "here with the default parameters, units and orientation detected) also tune "
+                                   "the back neck's girth deviation.")
     p.add_argument("inputs", nargs="+",
                    help="landmark JSON files or folders of them, or scans or a folder of them "
                         "(ID: the file's stem)")

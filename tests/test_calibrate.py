@@ -11,7 +11,7 @@ import pytest
 
 from landmarks import find_landmarks, load_profile
 from landmarks.calibrate import CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml
-from surfacing import prepare_scan
+from surfacing import ParameterError, prepare_scan
 
 
 def _samples(seed=0):
@@ -238,3 +238,28 @@ def test_calibration_inputs_split_scans_from_landmark_files(tmp_path, sample_pat
     got_scans, got_files = calibration_inputs([scans, lm, sample_paths[1]])
     assert got_scans == [scans / "a.ply", scans / "sub" / "b.stl", sample_paths[1]]
     assert got_files == [lm / "a.json"]
+
+
+def test_a_missing_point_neither_blocks_nor_forces_the_girth_deviation():
+    samples = _variant_samples()
+    # one body without a side neck point, measured and in every variant: still tuned
+    s0 = samples[0]
+    gone = {v: {k: z for k, z in h.items() if k != "side_neck_left"} for v, h in s0.variants["neck.girth_deviation"].items()}
+    samples[0] = Sample(s0.name, s0.groups, {k: z for k, z in s0.measured.items() if k != "side_neck_left"},
+                        s0.reference, {"neck.girth_deviation": gone})
+    par = [r for r in calibrate(samples).rules if r.parameter is not None]
+    assert par and par[0].value == 0.17
+    # variants equal to the heights found, one point missing from those: no rule
+    flat = [Sample(s.name, s.groups, s.measured, s.reference,
+                   {"neck.girth_deviation": {v: dict(s.measured) for v in (0.09, 0.13)}}) for s in samples]
+    flat[1] = Sample(flat[1].name, flat[1].groups, {k: z for k, z in flat[1].measured.items() if k != "back_neck"},
+                     flat[1].reference, flat[1].variants)
+    assert not [r for r in calibrate(flat).rules if r.parameter is not None]
+    # a value that loses a point the heights found have is not chosen
+    lossy = _variant_samples()
+    v17 = lossy[2].variants["neck.girth_deviation"][0.17]
+    del v17["back_neck"]
+    assert all(r.value != 0.17 for r in calibrate(lossy).rules if r.parameter is not None)
+    for bad in ((), (0.09, 0.09), (0.0, 0.1)):
+        with pytest.raises(ParameterError):
+            CalibrationParams(deviation_grid=bad)

@@ -136,3 +136,22 @@ def test_back_line_slope_is_the_centre_back_slope():
         ArmscyeParams(fold_back_reference="spine")
     with pytest.raises(ParameterError):
         ArmscyeParams(fold_back_line_span_mm=(300.0, 100.0))
+
+
+def test_the_upright_slope_moves_the_back_fold_of_a_scan(average_path):
+    from landmarks import LandmarkParams, find_landmarks
+    from surfacing import prepare_scan
+
+    scan = prepare_scan(average_path)
+    z = {}
+    for ref in (-0.3, -0.13, 0.0):
+        res = find_landmarks(scan, LandmarkParams().with_overrides({"armscye.fold_back_line_upright_slope": ref}))
+        z[ref] = res.landmarks["back_axilla_fold_left"].position[2]
+        assert not res.landmarks["back_axilla_fold_left"].warnings
+        # the front fold does not depend on it
+        assert res.landmarks["front_axilla_fold_left"].position == find_landmarks(scan).landmarks[
+            "front_axilla_fold_left"].position
+    # an upright slope steeper than the body's reads as leaning backward: the fold settles lower
+    assert z[-0.3] < z[-0.13] < z[0.0]
+    with pytest.raises(ParameterError):
+        ArmscyeParams(fold_back_line_half_width_mm=0.0)
