@@ -1,0 +1,179 @@
+"""Parameters of the neck and armscye steps (Table 1, points 1-9): the two
+largest groups of :class:`landmarks.params.LandmarkParams`, which re-exports them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from surfacing import ParameterError
+
+
+@dataclass(frozen=True)
+class NeckParams:
+    """Neck points (study: neck steps 1-6).
+
+    Attributes:
+        search_from_top_mm: the minimum-girth horizontal section is sought
+            this far below the top of the head (study: 150-350 mm).
+        tilt_step_deg: forward tilt added per tilted section (study: 1 deg).
+        tilt_max_deg: largest forward tilt tried.
+        girth_deviation: the back neck point lies on the lowest horizontal
+            section whose girth exceeds the minimum neck girth by less than
+            this fraction (study: 9 %; the thin group's 11 % is a correction).
+        deviation_reference: "tilted" measures the deviation from the minimum
+            neck circumference (the study's blue line); "horizontal" from the
+            minimum horizontal section (on the anny test bodies this puts the
+            back neck point 9 mm lower, closer to the cervicale).
+        deviation_search_mm: how far below the minimum section that is sought.
+        front_window_mm: (from, to) depth below the front point of the minimum
+            neck girth: the window of the sagittal profile whose innermost point
+            (deepest inside its convex hull) is the front neck point.
+        min_recess_mm: a hollow shallower than this is no front neck point.
+        profile_region_mm: (below, above) the step-2 front point, the part of
+            the scan the sagittal profile is cut from.
+        neck_line_region_mm: margin below the front and above the back neck
+            point of the part of the scan the front half of the neck line is cut from.
+        front_recess: "hull": the deepest point inside the profile's convex
+            hull; "local_max": the most posterior local maximum of y (the
+            literal "innermost point"), the hull where there is none.
+        region_radius_factor: the tilted sections cut only the scan within this
+            many neck radii of the neck axis (a speed-up; a section leaving the
+            region is bridged and rejected by its girth).
+        refine_sections: the minimum is first located on the raw loops; this
+            many sections on either side of it are fitted to decide.
+        min_tilted_fraction: a tilted section shorter than this fraction of the
+            horizontal minimum is a stray loop, not the neck.
+        tilt_region_margin_mm: the part of the scan the tilted sections are cut
+            from reaches this much below the lowest tilted plane.
+        temporary_side: the step-3 section's "left and right points" (the
+            temporary side neck points, where the neck line's halves meet):
+            "extreme" along +-x, or "mid_depth", where the section crosses the
+            coronal plane through its centroid.
+    """
+
+    search_from_top_mm: tuple[float, float] = (150.0, 350.0)
+    tilt_step_deg: float = 1.0
+    tilt_max_deg: float = 30.0
+    girth_deviation: float = 0.09
+    deviation_reference: str = "tilted"
+    deviation_search_mm: float = 120.0
+    front_window_mm: tuple[float, float] = (10.0, 110.0)
+    min_recess_mm: float = 1.0
+    profile_region_mm: tuple[float, float] = (250.0, 150.0)
+    neck_line_region_mm: float = 150.0
+    front_recess: str = "hull"
+    region_radius_factor: float = 2.0
+    tilt_region_margin_mm: float = 10.0
+    refine_sections: int = 5
+    min_tilted_fraction: float = 0.5
+    temporary_side: str = "extreme"
+
+    def __post_init__(self) -> None:
+        if self.front_recess not in ("hull", "local_max"):
+            raise ParameterError("neck.front_recess must be 'hull' or 'local_max'")
+        if self.temporary_side not in ("extreme", "mid_depth"):
+            raise ParameterError("neck.temporary_side must be 'extreme' or 'mid_depth'")
+        if self.deviation_reference not in ("tilted", "horizontal"):
+            raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
+        if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
+            raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")
+
+
+@dataclass(frozen=True)
+class ArmscyeParams:
+    """Shoulder, axilla, axilla folds and mid-axilla points (Table 1, 4-9).
+
+    Attributes:
+        search_range: fractions of stature searched for the temporary axilla
+            (the highest section in which the arm is a loop of its own).
+        shoulder_offsets_mm: lateral offsets, from the temporary axilla, of the
+            sagittal sections whose highest points are averaged into the
+            shoulder point (study: 3 closed curves of the shoulder area).
+        fold_step_mm: spacing of the transverse lines across the armscye curve
+            from the axilla upward.
+        fold_threshold_mm: the axilla folds are at the first line whose width
+            grows by less than this over the previous one (study: 0.8).
+        fold_min_rise_mm: the fold search starts this far above the axilla.
+        fold_mode: "ends" (default): each end of the transverse lines is
+            followed on its own, and a fold is where that end moves (forward or
+            backward) by less than half the threshold from one line to the next,
+            so the front fold may lie lower than the back one, as on bodies;
+            "width": both folds are the ends of the first line whose width grows
+            by less than ``fold_threshold_mm`` (the study's single line; on the
+            test bodies the front fold 11 mm high and the back one 5 mm low).
+        fold_confirm_steps: the growth must stay below the threshold on this
+            many consecutive lines (a dent or a scanner hole just above the
+            armpit must not stop the search).
+        fold_back_reference: "back_line" (default, "ends" mode): the back
+            end's growth is measured relative to the lean of the centre back,
+            its slope between ``fold_back_line_span_mm`` below the axilla less
+            that of an upright body, so a body leaning forward or backward is
+            measured as if it stood upright; "vertical": in world y, as the
+            study's horizontal lines do (on the test bodies that puts the back
+            fold 7.5 mm low on bodies leaning forward, 4 mm high leaning back).
+        fold_back_line_upright_slope: dy/dz of that part of the centre back on
+            an upright body (it slopes forward going up: -0.13, about 7 deg,
+            the value that centres the back folds of the generated test bodies).
+        fold_back_line_span_mm: (from, to) depth below the axilla of the stack
+            sections whose back-most points near the centre line give that slope.
+        fold_back_line_half_width_mm: those points lie within this distance of
+            the mid-sagittal plane (not an arm's back where the arms touch).
+        armscye_below_mm, armscye_above_mm: the armscye section is cut from
+            this far below the temporary axilla to this far above the shoulder.
+        axilla_medial_mm: the axilla is the lowest armscye point at most this
+            far medial of the temporary axilla.
+        axilla_below_temporary_mm: ... and at most this far below it.
+        min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored when
+            the arm is looked for as a loop of its own.
+        shoulder_region_below_mm: the shoulder sections are cut from the scan
+            above this depth below the temporary axilla...
+        shoulder_reach_mm: ...and their loop is one whose centre lies within
+            this distance front-to-back of the temporary axilla.
+        fallback_axilla_fraction: the waist and bust searches take the axilla
+            level as this fraction of stature when no armpit is found.
+        crease_radius_mm: when the arm touches the torso, the armpit is the
+            highest point of the coronal outline curving concavely tighter
+            than this radius...
+        crease_min_x_mm: ...at least this far from the mid-sagittal plane.
+        coronal_margin_mm: the coronal outline is cut from the scan this far
+            below and above the search range.
+        shoulder_plane_rise_mm: the sagittal shoulder sections pass through a
+            point this far above the temporary axilla.
+    """
+
+    search_range: tuple[float, float] = (0.62, 0.85)
+    shoulder_offsets_mm: tuple[float, ...] = (30.0, 40.0, 50.0)
+    fold_step_mm: float = 2.0
+    fold_threshold_mm: float = 0.8
+    fold_min_rise_mm: float = 10.0
+    fold_mode: str = "ends"
+    fold_confirm_steps: int = 2
+    fold_back_reference: str = "back_line"
+    fold_back_line_upright_slope: float = -0.13
+    fold_back_line_span_mm: tuple[float, float] = (100.0, 300.0)
+    fold_back_line_half_width_mm: float = 50.0
+    crease_radius_mm: float = 40.0
+    armscye_below_mm: float = 40.0
+    axilla_medial_mm: float = 8.0
+    axilla_below_temporary_mm: float = 12.0
+    min_arm_area_mm2: float = 500.0
+    shoulder_region_below_mm: float = 200.0
+    shoulder_reach_mm: float = 150.0
+    fallback_axilla_fraction: float = 0.75
+    armscye_above_mm: float = 60.0
+    crease_min_x_mm: float = 60.0
+    coronal_margin_mm: float = 100.0
+    shoulder_plane_rise_mm: float = 40.0
+
+    def __post_init__(self) -> None:
+        if self.fold_mode not in ("width", "ends"):
+            raise ParameterError("armscye.fold_mode must be 'width' or 'ends'")
+        if self.fold_back_reference not in ("vertical", "back_line"):
+            raise ParameterError("armscye.fold_back_reference must be 'vertical' or 'back_line'")
+        lo, hi = self.fold_back_line_span_mm
+        if not 0 <= lo < hi:
+            raise ParameterError("armscye.fold_back_line_span_mm must be (from, to) with 0 <= from < to")
+        if self.fold_back_line_half_width_mm <= 0:
+            raise ParameterError("armscye.fold_back_line_half_width_mm must be positive")
+        if self.fold_confirm_steps < 1:
+            raise ParameterError("armscye.fold_confirm_steps must be at least 1")
