@@ -54,8 +54,7 @@ def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
 def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(), sweep: bool = False) -> list[dict]:
     """Landmarks of every body against its truth (with ``sweep``, also the back
     and side neck heights for each girth deviation that calibration may choose)."""
-    from landmarks.calibrate import CalibrationParams
-    from landmarks.neck import deviation_sweep
+    from landmarks.calibrate import scan_variants
 
     truth = json.loads((bodies_dir / "truth.json").read_text())
     records = truth["bodies"]
@@ -70,8 +69,7 @@ def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(
             rows.append({"name": b["name"], "error": str(exc), "groups": b.get("groups", {})})
             continue
         dt = time.perf_counter() - t0
-        variants = ({"neck.girth_deviation": deviation_sweep(res.body, res.params.neck, CalibrationParams().deviation_grid,
-                                                              res.params.confidence.flat_tolerance_mm)} if sweep else {})
+        variants = scan_variants(res) if sweep else {}
         tf = {k: np.asarray(v, dtype=float) for k, v in b["landmarks_file"].items()}
         tc = {k: scan.frame.to_canonical(v[None])[0] for k, v in tf.items()}
         for k, v in b.get("auxiliary_canonical_mm", {}).items():
@@ -79,7 +77,7 @@ def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(
         th = truth_heights(tc)
         found = {k: l.found for k, l in res.landmarks.items()}
         alg = {k: np.asarray(l.position) for k, l in res.landmarks.items() if l.found}
-        raw = {k: float((l.uncorrected or l.position)[2]) for k, l in res.landmarks.items() if l.found}
+        raw = {k: float(l.uncorrected[2]) for k, l in res.landmarks.items() if l.found}
         ranges = {k: l.height_range for k, l in res.landmarks.items() if l.height_range is not None}
         groups = dict(b.get("groups", {}))
         groups["input"] = "point cloud" if "point" in str(b.get("kind", "")) else "mesh"

@@ -275,7 +275,8 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
                                             note + ("the armscye section is not a closed ring below the armpit",))
     else:
         out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
-    slope = back_line_slope(body, float(axilla[2]), p) if p.fold_back_reference == "back_line" else None
+    by_lean = p.fold_back_reference == "back_line" and p.fold_mode == "ends"  # "width" has no back end of its own
+    slope = back_line_slope(body, float(axilla[2]), p) if by_lean else None
     lean = 0.0 if slope is None else slope - p.fold_back_line_upright_slope
     fold = _folds(arm, float(axilla[2]), float(sh[2]), p, lean)
     if fold is None:
@@ -283,7 +284,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "the armscye width never settles")
         return ArmscyeResult(out, arm, tuple(ax0))
     lean_note = (("no centre back below the armpit to measure the lean from: back fold measured in world y",)
-                 if p.fold_back_reference == "back_line" and slope is None else ())
+                 if by_lean and slope is None else ())
     for name, pt in (("front_axilla_fold", fold[0]), ("back_axilla_fold", fold[1])):
         how = ("end of the first transverse line widening < " if p.fold_mode == "width"
                else "first transverse line whose end moves < half of ")

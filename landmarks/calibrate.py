@@ -31,7 +31,7 @@ from scipy import stats
 from surfacing import ParameterError
 
 from .corrections import CorrectionRule, Profile
-from .neck import DEVIATION_LANDMARKS
+from .neck import DEVIATION_LANDMARKS, deviation_sweep
 from .paramfile import toml_value as q
 
 #: Groupings a landmark's offsets may follow ("all": one offset for every body).
@@ -98,6 +98,14 @@ class Sample:
 TUNABLE: dict[str, tuple[str, ...]] = {
     "neck.girth_deviation": DEVIATION_LANDMARKS,
 }
+
+
+def scan_variants(result, params: CalibrationParams = CalibrationParams()) -> dict:
+    """:attr:`Sample.variants` of a landmark run (a
+    :class:`landmarks.LandmarkResult`): the heights of the points each
+    :data:`TUNABLE` parameter moves, found with every value of its grid."""
+    return {"neck.girth_deviation": deviation_sweep(result.body, result.params.neck, params.deviation_grid,
+                                                    result.params.confidence.flat_tolerance_mm)}
 
 
 def _offsets(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> dict[str, float]:

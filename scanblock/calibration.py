@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from landmarks.calibrate import CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml
-from landmarks.neck import deviation_sweep
+from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
+                                 scan_variants)
 from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
 from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
@@ -72,9 +72,7 @@ def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample 
         return None
     res = find_landmarks(prepare_scan(path), profile="none")
     z = {k: float(l.position[2]) for k, l in res.landmarks.items() if l.found}
-    tol = res.params.confidence.flat_tolerance_mm
-    sweep = deviation_sweep(res.body, res.params.neck, params.deviation_grid, tol)
-    return Sample(path.stem, dict(res.factors.groups), z, {}, {"neck.girth_deviation": sweep})
+    return Sample(path.stem, dict(res.factors.groups), z, {}, scan_variants(res, params))
 
 
 def read_sample(path: Path, ids: set[str]) -> Sample | None:
@@ -139,7 +137,7 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         tuned = "; ".join(f"{r.parameter} = {r.value:g}" for r in par)
     elif not all(s.variants for s in samples):
         tuned = "none (the girth deviation is tuned only when every input is a scan)"
-    elif not {"back_neck", "side_neck_left", "side_neck_right"} & set(cols):
+    elif not set(TUNABLE["neck.girth_deviation"]) & set(cols):
         tuned = "none (the reference has no back or side neck heights to tune the girth deviation on)"
     else:
         from landmarks import NeckParams
