@@ -13,6 +13,41 @@ def fast_median(a: np.ndarray) -> float:
     return float(np.partition(a, n // 2)[n // 2])
 
 
+def merge_clusters(points: np.ndarray, closed: bool, fraction: float) -> np.ndarray:
+    """Replace each run of ordered points closer together than ``fraction`` of
+    the mean point spacing by the run's mean, where such runs make up most of
+    the steps.
+
+    A plane passing next to mesh vertices crosses every edge fanning out of
+    each within a hair of it: clusters of near-copies of one point among
+    neighbours a whole edge away.  Where they are most of the points they fake
+    a fine median spacing, and any estimate that works in point counts (the
+    noise, the parameter window) then spans far too much of the curve.  A few
+    clusters leave the median alone and are kept (merging them would only
+    thin the data).
+
+    Args:
+        points: (N, D) ordered points.
+        closed: the points form a loop (the last is followed by the first).
+        fraction: threshold as a fraction of the mean spacing (0 keeps all).
+
+    Returns:
+        The points with each cluster merged (order kept).
+    """
+    p = np.asarray(points, dtype=float)
+    n = len(p)
+    if n < 3 or fraction <= 0:
+        return p
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    total = float(seg.sum() + (np.linalg.norm(p[0] - p[-1]) if closed else 0.0))
+    close = seg < fraction * total / (n if closed else n - 1)
+    if 2 * int(close.sum()) <= len(seg):
+        return p
+    group = np.concatenate([[0], np.cumsum(~close)])
+    count = np.bincount(group).astype(float)
+    return np.column_stack([np.bincount(group, p[:, j]) / count for j in range(p.shape[1])])
+
+
 def _leave_out_kernel(half: int, gap: int, degree: int) -> np.ndarray:
     """Weights predicting a point from neighbours at offsets gap < |s| <= half by a
     local least-squares polynomial of the given degree (centre weight 0)."""
