@@ -24,7 +24,9 @@ centre (the back of the neck is too flat for an extreme point to be stable);
 the "left/right points" are the extreme points along +-x; "innermost" is the
 point of the front profile deepest inside the profile's convex hull (the
 bottom of the hollow above the sternum, however the neck leans) within
-``front_window_mm`` below the step-2 front point.
+``front_window_mm`` below the step-2 front point.  The front profile is the
+part of the sagittal loop in front of its mid depth at each height: the base
+of a neck leaning far forward lies behind the centre of its upper part.
 """
 
 from __future__ import annotations
@@ -60,18 +62,36 @@ def _best_plane(points: np.ndarray) -> Plane:
     return Plane.make(c, n, (1.0, 0.0, 0.0))
 
 
-def _local_max_y(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams) -> np.ndarray | None:
+def _front_half(pts: np.ndarray, bin_mm: float) -> np.ndarray:
+    """Which samples of a sagittal loop belong to its front profile: those in
+    front of the loop's mid depth at their own height (bins of ``bin_mm``).
+    A fixed depth such as the neck's centre would cut off the base of a neck
+    that leans far forward, which lies behind the centre of its upper part."""
+    b = np.floor(pts[:, 2] / bin_mm).astype(np.int64)
+    _, inv = np.unique(b, return_inverse=True)
+    lo = np.full(inv.max() + 1, np.inf)
+    hi = np.full(inv.max() + 1, -np.inf)
+    np.minimum.at(lo, inv, pts[:, 1])
+    np.maximum.at(hi, inv, pts[:, 1])
+    return pts[:, 1] < 0.5 * (lo + hi)[inv]
+
+
+def _local_max_y(sag: SectionCurve, f0: np.ndarray, p: NeckParams) -> np.ndarray | None:
     """The most posterior local maximum of y on the front profile in the window."""
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
     maxima, _ = sag.curve.extremes_along([1.0, 0.0])  # local u is world y
     if not len(maxima):
         return None
+    u = np.arange(4096) / 4096
+    dense = sag.points3d(u)
+    front = _front_half(dense, p.profile_bin_mm)
     pts = sag.points3d(maxima)
-    ok = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < y_centre)
+    near = np.rint(np.mod(maxima, 1.0) * 4096).astype(np.int64) % 4096
+    ok = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & front[near]
     return pts[ok][np.argmax(pts[ok, 1])] if ok.any() else None
 
 
-def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams,
+def _innermost(sag: SectionCurve, f0: np.ndarray, p: NeckParams,
                tol: float) -> tuple[np.ndarray, tuple[float, float]] | None:
     """Deepest point of the front profile's hollow below the neck: the point of
     the sagittal curve furthest inside the convex hull of the front profile
@@ -80,7 +100,7 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, y_centre: float, p: NeckParams
     u = np.arange(4096) / 4096
     pts = sag.points3d(u)
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
-    sel = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & (pts[:, 1] < y_centre)
+    sel = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & _front_half(pts, p.profile_bin_mm)
     if sel.sum() < 5:
         return None
     w = pts[run_order(sel)]
@@ -197,9 +217,9 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
     front, span = None, None
     if sag is not None:
         if p.front_recess == "local_max":
-            front = _local_max_y(sag, f0, float(cen[1]), p)
+            front = _local_max_y(sag, f0, p)
         if front is None:
-            hit = _innermost(sag, f0, float(cen[1]), p, tol)
+            hit = _innermost(sag, f0, p, tol)
             front, span = (None, None) if hit is None else hit
     if front is None:
         out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",

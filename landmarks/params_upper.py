@@ -27,10 +27,17 @@ class NeckParams:
         deviation_search_mm: how far below the minimum section that is sought.
         front_window_mm: (from, to) depth below the front point of the minimum
             neck girth: the window of the sagittal profile whose innermost point
-            (deepest inside its convex hull) is the front neck point.
+            (deepest inside its convex hull) is the front neck point.  The depth
+            is measured from the hull chord down to the window's end, so the end
+            moves the point: on the anny test bodies a window to 150 mm puts it
+            at a steady offset per BMI group (SD 0.5-1.9 mm for thin and normal
+            bodies, which calibration removes), one to 110 mm scatters the thin
+            bodies (SD 8 mm).
         min_recess_mm: a hollow shallower than this is no front neck point.
         profile_region_mm: (below, above) the step-2 front point, the part of
             the scan the sagittal profile is cut from.
+        profile_bin_mm: the front profile is the part of the sagittal loop in
+            front of its mid depth, taken per height band of this width.
         neck_line_region_mm: margin below the front and above the back neck
             point of the part of the scan the front half of the neck line is cut from.
         front_recess: "hull": the deepest point inside the profile's convex
@@ -57,9 +64,10 @@ class NeckParams:
     girth_deviation: float = 0.09
     deviation_reference: str = "tilted"
     deviation_search_mm: float = 120.0
-    front_window_mm: tuple[float, float] = (10.0, 110.0)
+    front_window_mm: tuple[float, float] = (10.0, 150.0)
     min_recess_mm: float = 1.0
     profile_region_mm: tuple[float, float] = (250.0, 150.0)
+    profile_bin_mm: float = 2.0
     neck_line_region_mm: float = 150.0
     front_recess: str = "hull"
     region_radius_factor: float = 2.0
@@ -75,6 +83,8 @@ class NeckParams:
             raise ParameterError("neck.temporary_side must be 'extreme' or 'mid_depth'")
         if self.deviation_reference not in ("tilted", "horizontal"):
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
+        if self.profile_bin_mm <= 0:
+            raise ParameterError("neck.profile_bin_mm must be positive")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
             raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")
 
