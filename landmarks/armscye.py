@@ -5,6 +5,8 @@
 * Shoulder point: the average of the highest points of three sagittal sections
   just lateral of the temporary axilla (the closed curves of the shoulder
   area), put back on the surface straight below/above on the middle section.
+  The sections move outward as the arm hangs closer to the body: adducting
+  the arm moves the armpit in under a shoulder that stays put.
 * Armscye curve: the section by the plane through the temporary axilla and
   the shoulder point that contains the front-back (y) direction.
 * Axilla: the lowest point of the armscye curve under the arm (a local minimum
@@ -117,11 +119,39 @@ def coronal_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None
     return q[np.argmax(q[:, 2])]
 
 
-def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams) -> np.ndarray | None:
+def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
+    """Angle (deg) of the upper arm from the vertical, outward positive: the
+    slope of the line through the centroids of the arm's own loops in the
+    stack sections ``shoulder_abduction_span_mm`` below the temporary axilla
+    (None where fewer than three sections hold the arm apart)."""
+    sgn = 1.0 if side == "left" else -1.0
+    label = f"arm_{side}"
+    zs, xs = [], []
+    for i, z in enumerate(body.heights):
+        if not ax[2] - p.shoulder_abduction_span_mm[1] <= z <= ax[2] - p.shoulder_abduction_span_mm[0]:
+            continue
+        arms = [lp for lp in body.stack[i].loops if lp.label == label and lp.area > p.min_arm_area_mm2]
+        if arms:
+            zs.append(z)
+            xs.append(max(arms, key=lambda lp: lp.area).centroid[0])
+    if len(zs) < 3:
+        return None
+    slope = np.polyfit(zs, xs, 1)[0]  # dx/dz: an arm held out runs outward going down
+    return float(np.degrees(np.arctan(-sgn * slope)))
+
+
+def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams,
+              abduction: float | None = None) -> np.ndarray | None:
+    """The shoulder point from the sagittal sections lateral of the temporary
+    axilla; the sections move out by ``shoulder_adduction_shift_mm_per_deg``
+    for each degree the arm hangs closer to the body than
+    ``shoulder_reference_abduction_deg`` (the armpit moves in, the acromion does not)."""
     tops = []
     curves = []
+    shift = 0.0 if abduction is None else \
+        p.shoulder_adduction_shift_mm_per_deg * (p.shoulder_reference_abduction_deg - abduction)
     for off in p.shoulder_offsets_mm:
-        x = ax[0] + sgn * off
+        x = ax[0] + sgn * (off + shift)
         plane = Plane.vertical((x, ax[1], ax[2] + p.shoulder_plane_rise_mm), 0.0)
         sec = body.section(plane, ax[2] - p.shoulder_region_below_mm, body.scan.stature)
         cands = [lp for lp in sec.loops if abs(lp.centroid[0] - ax[1]) < p.shoulder_reach_mm]
@@ -253,7 +283,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         note = ("the arm never separates from the torso: armpit from the coronal outline",)
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
-    sh = _shoulder(body, ax0, sgn, p)
+    sh = _shoulder(body, ax0, sgn, p, arm_abduction(body, ax0, side, p))
     if sh is None:
         return _missing(side, "no shoulder sections found")
     d = sh - ax0

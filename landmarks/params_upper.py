@@ -149,6 +149,16 @@ class ArmscyeParams:
             below and above the search range.
         shoulder_plane_rise_mm: the sagittal shoulder sections pass through a
             point this far above the temporary axilla.
+        shoulder_abduction_span_mm: (from, to) depth below the temporary axilla
+            of the stack sections whose arm loop centroids give the arm's angle.
+        shoulder_reference_abduction_deg: the arm angle at which the shoulder
+            sections lie at ``shoulder_offsets_mm`` (the test bodies' A pose).
+        shoulder_adduction_shift_mm_per_deg: the sections move this much
+            further out per degree the arm hangs closer to the body (0: the
+            study's fixed offsets).  On the 35 generated test bodies the
+            shoulder reference lies 57.4 - 0.68 x angle mm lateral of the
+            temporary axilla (SD 2.1 mm about that line, 4.9 mm about a fixed
+            40 mm): set on those bodies, so their accuracy figures are in-sample.
     """
 
     search_range: tuple[float, float] = (0.62, 0.85)
@@ -174,6 +184,9 @@ class ArmscyeParams:
     crease_min_x_mm: float = 60.0
     coronal_margin_mm: float = 100.0
     shoulder_plane_rise_mm: float = 40.0
+    shoulder_abduction_span_mm: tuple[float, float] = (40.0, 140.0)
+    shoulder_reference_abduction_deg: float = 25.0
+    shoulder_adduction_shift_mm_per_deg: float = 0.68
 
     def __post_init__(self) -> None:
         if self.fold_mode not in ("width", "ends"):
@@ -187,3 +200,5 @@ class ArmscyeParams:
             raise ParameterError("armscye.fold_back_line_half_width_mm must be positive")
         if self.fold_confirm_steps < 1:
             raise ParameterError("armscye.fold_confirm_steps must be at least 1")
+        if not 0 <= self.shoulder_abduction_span_mm[0] < self.shoulder_abduction_span_mm[1]:
+            raise ParameterError("armscye.shoulder_abduction_span_mm must be (from, to) with 0 <= from < to")

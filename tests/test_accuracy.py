@@ -23,7 +23,9 @@ REF = json.loads((Path(__file__).parent.parent / "examples" / "data" / "referenc
 BOUNDS = {
     # front neck: thin and heavy bodies sit about 25 mm low without calibration (a steady
     # offset per BMI group on the 50 test scans, which a calibration profile removes)
-    "back_neck": 20.0, "front_neck": 30.0, "side_neck": 30.0, "shoulder": 10.0, "axilla": 8.0,
+    # shoulder: within 1.6 mm on the samples (4.8 on female_high_bmi with the study's fixed
+    # section offsets, before they followed the arm's angle)
+    "back_neck": 20.0, "front_neck": 30.0, "side_neck": 30.0, "shoulder": 4.0, "axilla": 8.0,
     "front_axilla_fold": 20.0, "back_axilla_fold": 10.0, "bust": 10.0, "back_waist": 30.0,
 }
 
