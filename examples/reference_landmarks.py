@@ -152,6 +152,10 @@ SAMPLE_INDICES: dict[str, tuple[int, ...]] = {
 
 # Where the reference is less certain than a few millimetres.
 CAVEATS: dict[str, str] = {
+    "front_neck": "anny bodies have no jugular notch: on thin and heavy bodies the front profile runs "
+                  "nearly straight for about 50 mm below the neck, and the vertex (the deepest point on "
+                  "the average sample) lies in its upper part, so a hollow criterion finds a point "
+                  "20-30 mm lower there",
     "front_axilla_fold": "the crease fades out gradually; its top is uncertain by about +/-10 mm in height",
     "back_axilla_fold": "the crease fades out gradually; its top is uncertain by about +/-10 mm in height",
     "axilla": "where the arm skin runs into the chest skin (female_high_bmi, arms pressed on the torso) the "

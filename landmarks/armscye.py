@@ -123,7 +123,7 @@ def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> fl
     """Angle (deg) of the upper arm from the vertical, outward positive: the
     slope of the line through the centroids of the arm's own loops in the
     stack sections ``shoulder_abduction_span_mm`` below the temporary axilla
-    (None where fewer than three sections hold the arm apart)."""
+    (None where fewer than ``shoulder_abduction_min_sections`` hold the arm apart)."""
     sgn = 1.0 if side == "left" else -1.0
     label = f"arm_{side}"
     zs, xs = [], []
@@ -134,22 +134,31 @@ def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> fl
         if arms:
             zs.append(z)
             xs.append(max(arms, key=lambda lp: lp.area).centroid[0])
-    if len(zs) < 3:
+    if len(zs) < max(2, p.shoulder_abduction_min_sections):
         return None
     slope = np.polyfit(zs, xs, 1)[0]  # dx/dz: an arm held out runs outward going down
     return float(np.degrees(np.arctan(-sgn * slope)))
 
 
+def shoulder_shift(abduction: float | None, p: ArmscyeParams) -> float:
+    """How far (mm) the shoulder sections move out from ``shoulder_offsets_mm``
+    for an arm at ``abduction`` deg: ``shoulder_adduction_shift_mm_per_deg``
+    per degree below ``shoulder_reference_abduction_deg`` (in, for an arm held
+    further out), the angle clamped to ``shoulder_abduction_limits_deg``.
+    Adducting the arm moves the armpit in under a shoulder that stays put.
+    0 where the angle is unknown (the study's fixed offsets)."""
+    if abduction is None:
+        return 0.0
+    a = min(max(abduction, p.shoulder_abduction_limits_deg[0]), p.shoulder_abduction_limits_deg[1])
+    return p.shoulder_adduction_shift_mm_per_deg * (p.shoulder_reference_abduction_deg - a) + 0.0  # no -0.0
+
+
 def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams,
-              abduction: float | None = None) -> np.ndarray | None:
-    """The shoulder point from the sagittal sections lateral of the temporary
-    axilla; the sections move out by ``shoulder_adduction_shift_mm_per_deg``
-    for each degree the arm hangs closer to the body than
-    ``shoulder_reference_abduction_deg`` (the armpit moves in, the acromion does not)."""
+              shift: float = 0.0) -> np.ndarray | None:
+    """The shoulder point from the sagittal sections ``shoulder_offsets_mm``
+    (plus ``shift``) lateral of the temporary axilla."""
     tops = []
     curves = []
-    shift = 0.0 if abduction is None else \
-        p.shoulder_adduction_shift_mm_per_deg * (p.shoulder_reference_abduction_deg - abduction)
     for off in p.shoulder_offsets_mm:
         x = ax[0] + sgn * (off + shift)
         plane = Plane.vertical((x, ax[1], ax[2] + p.shoulder_plane_rise_mm), 0.0)
@@ -283,7 +292,11 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         note = ("the arm never separates from the torso: armpit from the coronal outline",)
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
-    sh = _shoulder(body, ax0, sgn, p, arm_abduction(body, ax0, side, p))
+    angle = arm_abduction(body, ax0, side, p)
+    shift = shoulder_shift(angle, p)
+    sh_note = note if angle is not None else note + (
+        "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",)
+    sh = _shoulder(body, ax0, sgn, p, shift)
     if sh is None:
         return _missing(side, "no shoulder sections found")
     d = sh - ax0
@@ -291,8 +304,10 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     n = n / np.linalg.norm(n) * (1.0 if n[0] * sgn > 0 else -1.0)
     plane = Plane.make(0.5 * (ax0 + sh), n, (0.0, 1.0, 0.0))
     arm = body.curve(plane, ax0[2] - p.armscye_below_mm, sh[2] + p.armscye_above_mm)
-    out = {f"shoulder_{side}": Landmark.at(f"shoulder_{side}", sh,
-                                           "mean of the highest points of three shoulder sections", note)}
+    how = "mean of the highest points of three shoulder sections"
+    if angle is not None:
+        how += f" (arm at {angle:.0f} deg from vertical: sections moved {shift:+.1f} mm outward)"
+    out = {f"shoulder_{side}": Landmark.at(f"shoulder_{side}", sh, how, sh_note)}
     if arm is None:
         for k in _IDS[1:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "no armscye curve")

@@ -62,6 +62,10 @@ def _best_plane(points: np.ndarray) -> Plane:
     return Plane.make(c, n, (1.0, 0.0, 0.0))
 
 
+#: Samples of the sagittal profile (uniform in the curve parameter) searched for the front neck.
+_PROFILE_SAMPLES = 4096
+
+
 def _front_half(pts: np.ndarray, bin_mm: float) -> np.ndarray:
     """Which samples of a sagittal loop belong to its front profile: those in
     front of the loop's mid depth at their own height (bins of ``bin_mm``).
@@ -82,11 +86,10 @@ def _local_max_y(sag: SectionCurve, f0: np.ndarray, p: NeckParams) -> np.ndarray
     maxima, _ = sag.curve.extremes_along([1.0, 0.0])  # local u is world y
     if not len(maxima):
         return None
-    u = np.arange(4096) / 4096
-    dense = sag.points3d(u)
+    dense = sag.points3d(np.arange(_PROFILE_SAMPLES) / _PROFILE_SAMPLES)
     front = _front_half(dense, p.profile_bin_mm)
     pts = sag.points3d(maxima)
-    near = np.rint(np.mod(maxima, 1.0) * 4096).astype(np.int64) % 4096
+    near = np.rint(np.mod(maxima, 1.0) * _PROFILE_SAMPLES).astype(np.int64) % _PROFILE_SAMPLES
     ok = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & front[near]
     return pts[ok][np.argmax(pts[ok, 1])] if ok.any() else None
 
@@ -97,8 +100,7 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, p: NeckParams,
     the sagittal curve furthest inside the convex hull of the front profile
     within the height window (a chin-to-chest chord bridges the hollow), and
     the heights where the depth is within ``tol`` of it."""
-    u = np.arange(4096) / 4096
-    pts = sag.points3d(u)
+    pts = sag.points3d(np.arange(_PROFILE_SAMPLES) / _PROFILE_SAMPLES)
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
     sel = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & _front_half(pts, p.profile_bin_mm)
     if sel.sum() < 5:

@@ -37,7 +37,9 @@ class NeckParams:
         profile_region_mm: (below, above) the step-2 front point, the part of
             the scan the sagittal profile is cut from.
         profile_bin_mm: the front profile is the part of the sagittal loop in
-            front of its mid depth, taken per height band of this width.
+            front of its mid depth, taken per height band of this width (wider
+            than the profile's ~0.3 mm sample spacing, so each band holds both
+            the front and the back of the loop).
         neck_line_region_mm: margin below the front and above the back neck
             point of the part of the scan the front half of the neck line is cut from.
         front_recess: "hull": the deepest point inside the profile's convex
@@ -85,6 +87,9 @@ class NeckParams:
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if self.profile_bin_mm <= 0:
             raise ParameterError("neck.profile_bin_mm must be positive")
+        if not 0 <= self.front_window_mm[0] < self.front_window_mm[1] <= self.profile_region_mm[0]:
+            raise ParameterError("neck.front_window_mm must be (from, to) with 0 <= from < to <= "
+                                 "profile_region_mm[0]")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
             raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")
 
@@ -151,10 +156,15 @@ class ArmscyeParams:
             point this far above the temporary axilla.
         shoulder_abduction_span_mm: (from, to) depth below the temporary axilla
             of the stack sections whose arm loop centroids give the arm's angle.
+        shoulder_abduction_min_sections: fewer arm loops than this in that
+            span give no angle (the study's fixed offsets are used).
         shoulder_reference_abduction_deg: the arm angle at which the shoulder
             sections lie at ``shoulder_offsets_mm`` (the test bodies' A pose).
+        shoulder_abduction_limits_deg: the measured angle is clamped to this
+            range (the rule is not extrapolated to a T pose).
         shoulder_adduction_shift_mm_per_deg: the sections move this much
-            further out per degree the arm hangs closer to the body (0: the
+            further out per degree the arm hangs closer to the body than the
+            reference angle, and in per degree it is held further out (0: the
             study's fixed offsets).  On the 35 generated test bodies the
             shoulder reference lies 57.4 - 0.68 x angle mm lateral of the
             temporary axilla (SD 2.1 mm about that line, 4.9 mm about a fixed
@@ -185,7 +195,9 @@ class ArmscyeParams:
     coronal_margin_mm: float = 100.0
     shoulder_plane_rise_mm: float = 40.0
     shoulder_abduction_span_mm: tuple[float, float] = (40.0, 140.0)
+    shoulder_abduction_min_sections: int = 3
     shoulder_reference_abduction_deg: float = 25.0
+    shoulder_abduction_limits_deg: tuple[float, float] = (0.0, 45.0)
     shoulder_adduction_shift_mm_per_deg: float = 0.68
 
     def __post_init__(self) -> None:
@@ -202,3 +214,10 @@ class ArmscyeParams:
             raise ParameterError("armscye.fold_confirm_steps must be at least 1")
         if not 0 <= self.shoulder_abduction_span_mm[0] < self.shoulder_abduction_span_mm[1]:
             raise ParameterError("armscye.shoulder_abduction_span_mm must be (from, to) with 0 <= from < to")
+        lo, hi = self.shoulder_abduction_limits_deg
+        if not -90.0 < lo <= self.shoulder_reference_abduction_deg <= hi < 90.0:
+            raise ParameterError("armscye.shoulder_abduction_limits_deg must be (low, high) within (-90, 90) "
+                                 "around shoulder_reference_abduction_deg")
+        if self.shoulder_adduction_shift_mm_per_deg < 0 or self.shoulder_abduction_min_sections < 2:
+            raise ParameterError("armscye.shoulder_adduction_shift_mm_per_deg must be >= 0 and "
+                                 "shoulder_abduction_min_sections >= 2")

@@ -54,10 +54,11 @@ class FitParams:
             point when the noise is measured.
         noise_correlation_mm: neighbours closer than this are left out of that
             prediction (their scatter is correlated with the point's).
-        cluster_fraction: consecutive points closer than this fraction of the
-            mean point spacing are merged before fitting where they are most
-            of the points (a plane next to mesh vertices cuts a cluster of
-            near-copies of each).
+        cluster_fraction: runs of points spanning less than this fraction of
+            the mean point spacing are merged before fitting (a plane next to
+            mesh vertices cuts a cluster of near-copies of each)...
+        cluster_majority: ...where the steps inside such runs are more than
+            this share of all steps (a few clusters are kept).
         seam_direction: the closed curve's parameter 0 is where the ray from
             the loop centroid along this in-plane direction meets the loop.
     """
@@ -80,6 +81,7 @@ class FitParams:
     noise_scale_mm: float = 15.0
     noise_correlation_mm: float = 4.0
     cluster_fraction: float = 0.1
+    cluster_majority: float = 0.5
     seam_direction: tuple[float, float] = (0.0, 1.0)
 
     def __post_init__(self) -> None:
@@ -87,8 +89,8 @@ class FitParams:
             raise ParameterError("fit parameters must be positive (knot spacing, samples, knots >= 4)")
         if self.penalty_order < 1:
             raise ParameterError("penalty_order must be at least 1")
-        if not 0.0 <= self.cluster_fraction < 1.0:
-            raise ParameterError("cluster_fraction must be in [0, 1)")
+        if not 0.0 <= self.cluster_fraction < 1.0 or not 0.0 <= self.cluster_majority <= 1.0:
+            raise ParameterError("cluster_fraction must be in [0, 1) and cluster_majority in [0, 1]")
 
 
 def periodic_knots(k: int) -> np.ndarray:
@@ -307,7 +309,7 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
         Control points (K, 2) on uniform knots, the noise estimate, the penalty
         weight and the RMS normal residual at the raw points.
     """
-    pts = merge_clusters(points, True, params.cluster_fraction)
+    pts = merge_clusters(points, True, params.cluster_fraction, params.cluster_majority)
     n = len(pts)
     if n < 4:
         raise ParameterError("a closed curve needs at least 4 points")
@@ -369,7 +371,7 @@ def fit_open(points: np.ndarray, params: FitParams = FitParams()) -> tuple[np.nd
     Returns:
         (knots, control points (K+3, D), noise estimate)
     """
-    pts = merge_clusters(points, False, params.cluster_fraction)
+    pts = merge_clusters(points, False, params.cluster_fraction, params.cluster_majority)
     if len(pts) < 4:
         raise ParameterError("an open curve needs at least 4 points")
     seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)

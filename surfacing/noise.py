@@ -13,15 +13,16 @@ def fast_median(a: np.ndarray) -> float:
     return float(np.partition(a, n // 2)[n // 2])
 
 
-def merge_clusters(points: np.ndarray, closed: bool, fraction: float) -> np.ndarray:
-    """Replace each run of ordered points closer together than ``fraction`` of
-    the mean point spacing by the run's mean, where such runs make up most of
-    the steps.
+def merge_clusters(points: np.ndarray, closed: bool, fraction: float, majority: float = 0.5,
+                   min_points: int = 4) -> np.ndarray:
+    """Replace each cluster of ordered points, a run spanning less than
+    ``fraction`` of the mean point spacing, by its mean, where the steps inside
+    clusters are more than ``majority`` of all steps.
 
     A plane passing next to mesh vertices crosses every edge fanning out of
     each within a hair of it: clusters of near-copies of one point among
-    neighbours a whole edge away.  Where they are most of the points they fake
-    a fine median spacing, and any estimate that works in point counts (the
+    neighbours a whole edge away.  Where they are most of the steps they fake a
+    fine median spacing, and any estimate that works in point counts (the
     noise, the parameter window) then spans far too much of the curve.  A few
     clusters leave the median alone and are kept (merging them would only
     thin the data).
@@ -29,23 +30,37 @@ def merge_clusters(points: np.ndarray, closed: bool, fraction: float) -> np.ndar
     Args:
         points: (N, D) ordered points.
         closed: the points form a loop (the last is followed by the first).
-        fraction: threshold as a fraction of the mean spacing (0 keeps all).
+        fraction: cluster extent as a fraction of the mean spacing (0 keeps all).
+        majority: share of the steps that must lie inside clusters.
+        min_points: the points are kept as they are if merging would leave fewer.
 
     Returns:
-        The points with each cluster merged (order kept).
+        The points with each cluster merged (order kept; on a loop a cluster
+        across the first point is merged too).
     """
     p = np.asarray(points, dtype=float)
     n = len(p)
     if n < 3 or fraction <= 0:
         return p
-    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
-    total = float(seg.sum() + (np.linalg.norm(p[0] - p[-1]) if closed else 0.0))
-    close = seg < fraction * total / (n if closed else n - 1)
-    if 2 * int(close.sum()) <= len(seg):
+    steps = np.linalg.norm(np.diff(np.vstack([p, p[:1]]) if closed else p, axis=0), axis=1)
+    tol = fraction * float(steps.sum()) / len(steps)
+    if int(np.count_nonzero(steps < tol)) <= majority * len(steps):
         return p
-    group = np.concatenate([[0], np.cumsum(~close)])
+    start = 0
+    if closed:  # begin at a point that starts a run, so no cluster is split at index 0
+        far = np.flatnonzero(steps >= tol)
+        start = int(far[-1] + 1) % n if len(far) else 0
+    q = np.roll(p, -start, axis=0)
+    group = np.zeros(n, dtype=np.int64)
+    g, first = 0, q[0]
+    for i in range(1, n):  # a run ends once it spans ``tol`` (no chaining along dense samples)
+        if np.linalg.norm(q[i] - first) >= tol:
+            g, first = g + 1, q[i]
+        group[i] = g
+    if g + 1 < min_points:
+        return p
     count = np.bincount(group).astype(float)
-    return np.column_stack([np.bincount(group, p[:, j]) / count for j in range(p.shape[1])])
+    return np.column_stack([np.bincount(group, q[:, j]) / count for j in range(p.shape[1])])
 
 
 def _leave_out_kernel(half: int, gap: int, degree: int) -> np.ndarray:

@@ -171,3 +171,26 @@ def test_merge_clusters_keeps_evenly_spaced_points():
     doubled = np.repeat(pts[:20], 2, axis=0) + np.tile([[0.0, 0.0], [1e-4, 0.0]], (20, 1))
     opened = merge_clusters(doubled, False, 0.1)
     assert len(opened) == 20 and np.allclose(opened, pts[:20] + [5e-5, 0.0])
+
+
+def test_merge_clusters_across_the_seam_and_without_chaining():
+    from surfacing.noise import merge_clusters
+
+    t = np.linspace(0.0, 2 * np.pi, 40, endpoint=False)
+    pts = np.column_stack([100 * np.cos(t), 100 * np.sin(t)])
+    tripled = np.repeat(pts, 3, axis=0) + np.tile([[0.0, 0.0], [0.01, 0.0], [0.02, 0.0]], (40, 1))
+    for shift in (0, 1, 2):  # a cluster split by the loop's first point is still one cluster
+        merged = merge_clusters(np.roll(tripled, shift, axis=0), True, 0.1)
+        assert len(merged) == 40
+        assert np.min(np.linalg.norm(merged - np.roll(merged, 1, axis=0), axis=1)) > 10.0
+    # dense samples along a curve are no cluster: a 30 mm arc sampled every 0.1 mm
+    # on a coarse circle keeps points every ~0.1 x mean spacing, not one point
+    arc = np.linspace(0.0, 0.3, 300, endpoint=False)
+    coarse = np.linspace(0.3, 2 * np.pi, 60, endpoint=False)
+    th = np.concatenate([arc, coarse])
+    dense = np.column_stack([100 * np.cos(th), 100 * np.sin(th)])
+    kept = merge_clusters(dense, True, 0.1)
+    assert len(kept) > 60 + 30
+    # never fewer than four points left
+    few = np.repeat(pts[::14], 3, axis=0) + np.tile([[0.0, 0.0], [0.01, 0.0], [0.02, 0.0]], (3, 1))
+    assert len(merge_clusters(few, True, 0.1)) == 9

@@ -48,22 +48,48 @@ def test_no_arm_loops_no_angle():
         ArmscyeParams(shoulder_abduction_span_mm=(140.0, 40.0))
 
 
-def test_shoulder_sections_move_out_as_the_arm_comes_in(average_path):
+def test_shoulder_shift_is_clamped_and_checked():
+    from landmarks.armscye import shoulder_shift
+
+    p = ArmscyeParams()
+    assert shoulder_shift(None, p) == 0.0
+    assert shoulder_shift(25.0, p) == pytest.approx(0.0)
+    assert shoulder_shift(10.0, p) == pytest.approx(0.68 * 15)      # arm closer: out
+    assert shoulder_shift(35.0, p) == pytest.approx(-0.68 * 10)     # arm further out: in
+    assert shoulder_shift(90.0, p) == pytest.approx(-0.68 * 20)     # T pose: clamped at 45 deg
+    assert shoulder_shift(-20.0, p) == pytest.approx(0.68 * 25)     # arm slanting in: clamped at 0
+    for bad in ({"shoulder_adduction_shift_mm_per_deg": -1.0}, {"shoulder_abduction_limits_deg": (30.0, 45.0)},
+                {"shoulder_abduction_min_sections": 1}):
+        with pytest.raises(ParameterError):
+            ArmscyeParams(**bad)
+
+
+def test_the_shift_brings_the_shoulder_to_the_reference(sample_paths):
+    """female_high_bmi holds its arms 35 deg out: the sections move in, and
+    the point comes to the reference vertex (over the acromion)."""
+    import json
+    from pathlib import Path
+
     from landmarks import LandmarkParams, find_landmarks
-    from landmarks.armscye import temporary_axilla
+    from landmarks.armscye import shoulder_shift, temporary_axilla
     from surfacing import prepare_scan
 
-    scan = prepare_scan(average_path)
+    ref = json.loads((Path(__file__).parent.parent / "examples" / "data" / "reference_landmarks.json").read_text())
+    path = next(q for q in sample_paths if q.stem == "female_high_bmi")
+    scan = prepare_scan(path)
     base = find_landmarks(scan)
     p = base.params.armscye
-    ax = temporary_axilla(base.body, "left", p)
-    angle = arm_abduction(base.body, ax, "left", p)
-    assert 15.0 < angle < 35.0  # the samples' A pose
-    x = {}
-    for k in (0.0, 0.68, 1.5):
-        res = find_landmarks(scan, LandmarkParams().with_overrides({"armscye.shoulder_adduction_shift_mm_per_deg": k}))
-        x[k] = res.landmarks["shoulder_left"].position[0] - ax[0]
-    # the shoulder point lies on the middle section: the study's fixed 40 mm, plus the shift
-    assert x[0.0] == pytest.approx(40.0, abs=1e-6)
-    for k in (0.68, 1.5):
-        assert x[k] == pytest.approx(40.0 + k * (p.shoulder_reference_abduction_deg - angle), abs=1e-6)
+    fixed = find_landmarks(scan, LandmarkParams().with_overrides({"armscye.shoulder_adduction_shift_mm_per_deg": 0.0}))
+    for side, sgn in (("left", 1.0), ("right", -1.0)):
+        ax = temporary_axilla(base.body, side, p)
+        angle = arm_abduction(base.body, ax, side, p)
+        assert 30.0 < angle < 40.0
+        shift = shoulder_shift(angle, p)
+        got, study = base.landmarks[f"shoulder_{side}"], fixed.landmarks[f"shoulder_{side}"]
+        # the point lies on the middle section, moved by the shift
+        assert sgn * (got.position[0] - ax[0]) == pytest.approx(40.0 + shift, abs=1e-6)
+        assert sgn * (study.position[0] - ax[0]) == pytest.approx(40.0, abs=1e-6)
+        assert f"{shift:+.1f} mm" in got.method
+        truth = scan.frame.to_canonical(np.asarray(ref["samples"][path.name]["landmarks"][f"shoulder_{side}"]
+                                                   ["position_mm"])[None])[0]
+        assert abs(got.position[2] - truth[2]) < 2.0 < abs(study.position[2] - truth[2])
