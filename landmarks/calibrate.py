@@ -53,6 +53,13 @@ class CalibrationParams:
         parameter_min_gain: a parameter value replaces the one the landmarks
             were found with only where it lowers the held-out squared error of
             the landmarks it moves by at least this fraction.
+        second_grouping_min_gain: after a landmark's best grouping, a second
+            one (offsets added to the first's, as the study corrects by BMI for
+            some points and by posture for others) is kept only where it lowers
+            the held-out squared error of what the first leaves by at least
+            this fraction (1: never).  Stricter than ``parameter_min_gain``:
+            the first grouping's offsets were fitted with every body, so this
+            held-out error is a little optimistic.
     """
 
     min_group_n: int = 3
@@ -60,6 +67,7 @@ class CalibrationParams:
     min_offset_mm: float = 1.0
     deviation_grid: tuple[float, ...] = (0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25)
     parameter_min_gain: float = 0.1
+    second_grouping_min_gain: float = 0.25
 
     def __post_init__(self) -> None:
         if self.min_group_n < 2:
@@ -72,6 +80,8 @@ class CalibrationParams:
             raise ParameterError(f"deviation_grid values must be in (0, 1), got {self.deviation_grid}")
         if not 0 <= self.parameter_min_gain < 1:
             raise ParameterError(f"parameter_min_gain must be in [0, 1), got {self.parameter_min_gain}")
+        if not 0 <= self.second_grouping_min_gain <= 1:
+            raise ParameterError(f"second_grouping_min_gain must be in [0, 1], got {self.second_grouping_min_gain}")
 
 
 @dataclass(frozen=True)
@@ -182,17 +192,30 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         if len(rows) < params.min_group_n:
             continue
         d = np.array([h[lid] - s.reference[lid] for h, s in rows], dtype=float)
-        _, grouping, offs = _best_grouping(d, [s for _, s in rows], params)
+        bodies = [s for _, s in rows]
+        _, grouping, offs = _best_grouping(d, bodies, params)
         for grp, off in sorted(offs.items()):
             rules.append(CorrectionRule(grouping, grp, (lid,), (0.0, 0.0, round(off, 2))))
+        # a second grouping on what the first leaves (rules of both add up)
+        left = d + np.array([offs.get(_group_of(s, grouping), 0.0) for s in bodies])
+        if offs and params.second_grouping_min_gain < 1:
+            err2, grouping2, offs2 = _best_grouping(left, bodies, params, exclude=(grouping, "all"))
+            if offs2 and err2 <= (1.0 - params.second_grouping_min_gain) * float((left ** 2).sum()):
+                for grp, off in sorted(offs2.items()):
+                    rules.append(CorrectionRule(grouping2, grp, (lid,), (0.0, 0.0, round(off, 2))))
     return Profile(name, description, tuple(rules))
 
 
-def _best_grouping(d: np.ndarray, rows: list[Sample], params: CalibrationParams) -> tuple[float, str, dict]:
+def _group_of(s: Sample, grouping: str) -> str:
+    return "all" if grouping == "all" else str(s.groups.get(grouping, "?"))
+
+
+def _best_grouping(d: np.ndarray, rows: list[Sample], params: CalibrationParams,
+                   exclude: tuple[str, ...] = ()) -> tuple[float, str, dict]:
     """(held-out squared error, grouping, offsets) of the grouping that predicts best."""
     best = None
-    for grouping in GROUPINGS:
-        g = np.array(["all" if grouping == "all" else str(s.groups.get(grouping, "?")) for s in rows])
+    for grouping in (g for g in GROUPINGS if g not in exclude):
+        g = np.array([_group_of(s, grouping) for s in rows])
         err = _loo_error(d, g, params)
         if best is None or err < best[0] - 1e-9:
             best = (err, grouping, _offsets(d, g, params))

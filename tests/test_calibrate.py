@@ -263,3 +263,36 @@ def test_a_missing_point_neither_blocks_nor_forces_the_girth_deviation():
     for bad in ((), (0.09, 0.09), (0.0, 0.1)):
         with pytest.raises(ParameterError):
             CalibrationParams(deviation_grid=bad)
+
+
+def _two_factor_samples(seed=0, n=30):
+    """Front neck heights off by BMI group and, on top, by 10 mm for necks held forward."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(n):
+        bmi = ("thin", "normal", "obese")[i % 3]
+        neck = "forward" if i % 5 == 0 else "normal"
+        ref = {"front_neck": 1310.0 + rng.normal(0, 20)}
+        off = {"thin": -25.0, "normal": -6.0, "obese": -20.0}[bmi] + (10.0 if neck == "forward" else 0.0)
+        out.append(Sample(f"s{i}", {"bmi": bmi, "neck": neck}, {"front_neck": ref["front_neck"] + off + rng.normal(0, 1.0)},
+                          ref))
+    return out
+
+
+def test_a_second_grouping_adds_to_the_first():
+    prof = calibrate(_two_factor_samples())
+    rules = {(r.factor, r.group): r.offset_mm[2] for r in prof.rules}
+    assert rules[("bmi", "thin")] == pytest.approx(25.0 - 2.0, abs=1.5)  # the forward bodies pull each BMI mean
+    # one pass: the second grouping corrects what the BMI offsets leave (8 of the 10 mm)
+    assert rules[("neck", "forward")] == pytest.approx(-8.0, abs=1.5)
+    held_out = _two_factor_samples(seed=1)
+    for p, bound in ((CalibrationParams(), 3.5), (CalibrationParams(second_grouping_min_gain=1.0), None)):
+        prof = calibrate(_two_factor_samples(), params=p)
+        err = [apply_heights(prof, s.groups, s.measured)["front_neck"] - s.reference["front_neck"] for s in held_out]
+        fwd = [e for e, s in zip(err, held_out) if s.groups["neck"] == "forward"]
+        if bound is not None:  # both corrections: every body within a few mm
+            assert max(abs(e) for e in err) < bound
+        else:  # BMI alone leaves the forward necks 8 mm high
+            assert np.mean(fwd) > 6.0
+    with pytest.raises(ParameterError):
+        CalibrationParams(second_grouping_min_gain=1.5)
