@@ -119,6 +119,19 @@ def coronal_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None
     return q[np.argmax(q[:, 2])]
 
 
+def _slope_below(body: Body, z_ref: float, span_mm: tuple[float, float], value, min_sections: int) -> float | None:
+    """d(value)/dz of a straight line through ``value(stack section)`` (None:
+    the section has none) in the stack sections ``span_mm`` (from, to) below
+    ``z_ref``; None with fewer than ``min_sections`` values."""
+    zs, vs = [], []
+    for i in np.flatnonzero((body.heights >= z_ref - span_mm[1]) & (body.heights <= z_ref - span_mm[0])):
+        v = value(body.stack[i])
+        if v is not None:
+            zs.append(body.heights[i])
+            vs.append(v)
+    return float(np.polyfit(zs, vs, 1)[0]) if len(zs) >= min_sections else None
+
+
 def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
     """Angle (deg) of the upper arm from the vertical, outward positive: the
     slope of the line through the centroids of the arm's own loops in the
@@ -126,18 +139,14 @@ def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> fl
     (None where fewer than ``shoulder_abduction_min_sections`` hold the arm apart)."""
     sgn = 1.0 if side == "left" else -1.0
     label = f"arm_{side}"
-    zs, xs = [], []
-    for i, z in enumerate(body.heights):
-        if not ax[2] - p.shoulder_abduction_span_mm[1] <= z <= ax[2] - p.shoulder_abduction_span_mm[0]:
-            continue
-        arms = [lp for lp in body.stack[i].loops if lp.label == label and lp.area > p.min_arm_area_mm2]
-        if arms:
-            zs.append(z)
-            xs.append(max(arms, key=lambda lp: lp.area).centroid[0])
-    if len(zs) < max(2, p.shoulder_abduction_min_sections):
-        return None
-    slope = np.polyfit(zs, xs, 1)[0]  # dx/dz: an arm held out runs outward going down
-    return float(np.degrees(np.arctan(-sgn * slope)))
+
+    def arm_x(sec) -> float | None:
+        arms = [lp for lp in sec.loops if lp.label == label and lp.area > p.min_arm_area_mm2]
+        return max(arms, key=lambda lp: lp.area).centroid[0] if arms else None
+
+    # dx/dz: an arm held out runs outward going down
+    slope = _slope_below(body, ax[2], p.shoulder_abduction_span_mm, arm_x, p.shoulder_abduction_min_sections)
+    return None if slope is None else float(np.degrees(np.arctan(-sgn * slope)))
 
 
 def shoulder_shift(abduction: float | None, p: ArmscyeParams) -> float:
@@ -207,21 +216,17 @@ def back_line_slope(body: Body, z_axilla: float, p: ArmscyeParams) -> float | No
     mid-sagittal plane x = 0 (the torso's centre, not moved by an arm merged on
     one side), of the stack sections ``fold_back_line_span_mm`` below the
     axilla (negative where the back leans forward going up; None with fewer
-    than three such sections)."""
-    lo, hi = z_axilla - p.fold_back_line_span_mm[1], z_axilla - p.fold_back_line_span_mm[0]
-    zs, ys = [], []
-    for i in np.flatnonzero((body.heights >= lo) & (body.heights <= hi)):
-        loop = body.stack[i].torso
+    than ``fold_back_line_min_sections`` such sections)."""
+
+    def back_y(sec) -> float | None:
+        loop = sec.torso
         if loop is None:
-            continue
+            return None
         q = loop.points  # horizontal plane: local (u, v) = world (x, y)
         near = np.abs(q[:, 0]) <= p.fold_back_line_half_width_mm
-        if near.any():
-            zs.append(body.heights[i])
-            ys.append(q[near, 1].max())
-    if len(zs) < 3:
-        return None
-    return float(np.polyfit(zs, ys, 1)[0])
+        return q[near, 1].max() if near.any() else None
+
+    return _slope_below(body, z_axilla, p.fold_back_line_span_mm, back_y, p.fold_back_line_min_sections)
 
 
 def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,

@@ -194,15 +194,15 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         d = np.array([h[lid] - s.reference[lid] for h, s in rows], dtype=float)
         bodies = [s for _, s in rows]
         _, grouping, offs = _best_grouping(d, bodies, params)
-        for grp, off in sorted(offs.items()):
-            rules.append(CorrectionRule(grouping, grp, (lid,), (0.0, 0.0, round(off, 2))))
+        chosen = [(grouping, offs)]
         # a second grouping on what the first leaves (rules of both add up)
         left = d + np.array([offs.get(_group_of(s, grouping), 0.0) for s in bodies])
         if offs and params.second_grouping_min_gain < 1:
             err2, grouping2, offs2 = _best_grouping(left, bodies, params, exclude=(grouping, "all"))
             if offs2 and err2 <= (1.0 - params.second_grouping_min_gain) * float((left ** 2).sum()):
-                for grp, off in sorted(offs2.items()):
-                    rules.append(CorrectionRule(grouping2, grp, (lid,), (0.0, 0.0, round(off, 2))))
+                chosen.append((grouping2, offs2))
+        rules += [CorrectionRule(g, grp, (lid,), (0.0, 0.0, round(off, 2)))
+                  for g, o in chosen for grp, off in sorted(o.items())]
     return Profile(name, description, tuple(rules))
 
 
@@ -279,14 +279,15 @@ def apply_heights(profile: Profile, groups: dict, measured: dict, variants: dict
     rules take the heights found with their value from ``variants`` (a
     :attr:`Sample.variants`; without it they change nothing), then its offsets."""
     out = dict(measured)
-    for r in profile.rules:
-        if r.parameter is not None and (r.factor == "all" or groups.get(r.factor) == r.group):
+    rules = [r for r in profile.rules if r.applies(groups)]
+    for r in rules:
+        if r.parameter is not None:
             found = (variants or {}).get(r.parameter, {}).get(r.value)
             for k in r.landmarks:  # as the pipeline: only points found both ways move
                 if found is not None and found.get(k) is not None and out.get(k) is not None:
                     out[k] = found[k]
-    for r in profile.rules:
-        if r.offset_mm is None or not (r.factor == "all" or groups.get(r.factor) == r.group):
+    for r in rules:
+        if r.offset_mm is None:
             continue
         for k in r.landmarks:
             if out.get(k) is not None and not math.isnan(out[k]):

@@ -33,6 +33,10 @@ class CorrectionRule:
     parameter: str | None = None
     value: float | None = None
 
+    def applies(self, groups: dict) -> bool:
+        """Whether the rule corrects a body in ``groups`` (factor -> group)."""
+        return self.factor == "all" or groups.get(self.factor) == self.group
+
 
 @dataclass(frozen=True)
 class Profile:
@@ -84,7 +88,7 @@ def load_profile(name_or_path: str) -> Profile:
 
 def active_rules(profile: Profile, factors: ShapeFactors) -> list[CorrectionRule]:
     """The rules whose group the body falls in."""
-    return [r for r in profile.rules if r.factor == "all" or factors.groups.get(r.factor) == r.group]
+    return [r for r in profile.rules if r.applies(factors.groups)]
 
 
 def apply_offsets(lm: dict[str, Landmark], rules: list[CorrectionRule]) -> tuple[dict[str, Landmark], list[Correction]]:

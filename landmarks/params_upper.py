@@ -8,6 +8,12 @@ from dataclasses import dataclass
 from surfacing import ParameterError
 
 
+def _check_span(name: str, span: tuple[float, float], top: float = float("inf"), top_name: str = "") -> None:
+    """A (from, to) depth span must have 0 <= from < to (<= ``top``)."""
+    if not 0 <= span[0] < span[1] <= top:
+        raise ParameterError(f"{name} must be (from, to) with 0 <= from < to" + (f" <= {top_name}" if top_name else ""))
+
+
 @dataclass(frozen=True)
 class NeckParams:
     """Neck points (study: neck steps 1-6).
@@ -87,9 +93,7 @@ class NeckParams:
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if self.profile_bin_mm <= 0:
             raise ParameterError("neck.profile_bin_mm must be positive")
-        if not 0 <= self.front_window_mm[0] < self.front_window_mm[1] <= self.profile_region_mm[0]:
-            raise ParameterError("neck.front_window_mm must be (from, to) with 0 <= from < to <= "
-                                 "profile_region_mm[0]")
+        _check_span("neck.front_window_mm", self.front_window_mm, self.profile_region_mm[0], "profile_region_mm[0]")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
             raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")
 
@@ -133,6 +137,8 @@ class ArmscyeParams:
             sections whose back-most points near the centre line give that slope.
         fold_back_line_half_width_mm: those points lie within this distance of
             the mid-sagittal plane (not an arm's back where the arms touch).
+        fold_back_line_min_sections: fewer such sections give no slope (the
+            back fold is then measured in world y).
         armscye_below_mm, armscye_above_mm: the armscye section is cut from
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
@@ -182,6 +188,7 @@ class ArmscyeParams:
     fold_back_line_upright_slope: float = -0.13
     fold_back_line_span_mm: tuple[float, float] = (100.0, 300.0)
     fold_back_line_half_width_mm: float = 50.0
+    fold_back_line_min_sections: int = 3
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
@@ -205,15 +212,14 @@ class ArmscyeParams:
             raise ParameterError("armscye.fold_mode must be 'width' or 'ends'")
         if self.fold_back_reference not in ("vertical", "back_line"):
             raise ParameterError("armscye.fold_back_reference must be 'vertical' or 'back_line'")
-        lo, hi = self.fold_back_line_span_mm
-        if not 0 <= lo < hi:
-            raise ParameterError("armscye.fold_back_line_span_mm must be (from, to) with 0 <= from < to")
+        _check_span("armscye.fold_back_line_span_mm", self.fold_back_line_span_mm)
         if self.fold_back_line_half_width_mm <= 0:
             raise ParameterError("armscye.fold_back_line_half_width_mm must be positive")
         if self.fold_confirm_steps < 1:
             raise ParameterError("armscye.fold_confirm_steps must be at least 1")
-        if not 0 <= self.shoulder_abduction_span_mm[0] < self.shoulder_abduction_span_mm[1]:
-            raise ParameterError("armscye.shoulder_abduction_span_mm must be (from, to) with 0 <= from < to")
+        if self.fold_back_line_min_sections < 2:
+            raise ParameterError("armscye.fold_back_line_min_sections must be at least 2")
+        _check_span("armscye.shoulder_abduction_span_mm", self.shoulder_abduction_span_mm)
         lo, hi = self.shoulder_abduction_limits_deg
         if not -90.0 < lo <= self.shoulder_reference_abduction_deg <= hi < 90.0:
             raise ParameterError("armscye.shoulder_abduction_limits_deg must be (low, high) within (-90, 90) "
