@@ -24,7 +24,10 @@ centre (the back of the neck is too flat for an extreme point to be stable);
 the "left/right points" are the extreme points along +-x; "innermost" is the
 point of the front profile deepest inside the profile's convex hull (the
 bottom of the hollow above the sternum, however the neck leans) within
-``front_window_mm`` below the step-2 front point.  The front profile is the
+``front_window_mm`` below the step-2 front point, unless that point lies more
+than ``front_max_rise_mm`` above the window's most posterior point (a neck
+leaning forward over the chest, whose chord to the breast lifts the hull's
+deepest point up the neck): then the most posterior point.  The front profile is the
 part of the sagittal loop in front of its mid depth at each height: the base
 of a neck leaning far forward lies behind the centre of its upper part.
 """
@@ -95,11 +98,12 @@ def _local_max_y(sag: SectionCurve, f0: np.ndarray, p: NeckParams) -> np.ndarray
 
 
 def _innermost(sag: SectionCurve, f0: np.ndarray, p: NeckParams,
-               tol: float) -> tuple[np.ndarray, tuple[float, float]] | None:
+               tol: float) -> tuple[np.ndarray, tuple[float, float], str | None] | None:
     """Deepest point of the front profile's hollow below the neck: the point of
     the sagittal curve furthest inside the convex hull of the front profile
-    within the height window (a chin-to-chest chord bridges the hollow), and
-    the heights where the depth is within ``tol`` of it."""
+    within the height window (a chin-to-chest chord bridges the hollow), the
+    heights where the depth is within ``tol`` of it, and a note if the most
+    posterior point replaced it (``front_max_rise_mm``)."""
     pts = sag.points3d(np.arange(_PROFILE_SAMPLES) / _PROFILE_SAMPLES)
     wlo, whi = f0[2] - p.front_window_mm[1], f0[2] - p.front_window_mm[0]
     sel = (pts[:, 2] >= wlo) & (pts[:, 2] <= whi) & _front_half(pts, p.profile_bin_mm)
@@ -116,8 +120,26 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, p: NeckParams,
         d = np.where((q[:, 1] > z0) & (q[:, 1] < z1), -(q @ nrm + off), -np.inf)
         k = int(np.argmax(d))
         if d[k] > depth:
-            best, depth = (w[k], flat_range(w[:, 2], d, k, tol)), d[k]
+            best, depth = (w[k], flat_range(w[:, 2], d, k, tol), None), d[k]
+    post = _most_posterior(w, p.min_recess_mm)
+    if best is not None and post is not None and best[0][2] > w[post, 2] + p.front_max_rise_mm:
+        # the chord bridges a neck leaning forward over the chest: its deepest
+        # point slid up the neck, above the profile's own innermost point
+        note = f"hull point {best[0][2] - w[post, 2]:.0f} mm above the most posterior point"
+        best = (w[post], flat_range(w[:, 2], w[:, 1], post, tol), note)
     return best
+
+
+def _most_posterior(w: np.ndarray, min_recess: float) -> int | None:
+    """Index of the most posterior sample of a window of the front profile
+    (ordered by height) if the profile comes forward by ``min_recess`` on both
+    sides of it within the window, else None (a profile still running backward
+    at the window's end has no innermost point of its own)."""
+    k = int(np.argmax(w[:, 1]))
+    lo, hi = int(np.argmin(w[:, 2])), int(np.argmax(w[:, 2]))
+    if min(w[k, 1] - w[lo, 1], w[k, 1] - w[hi, 1]) < min_recess:
+        return None
+    return k
 
 
 def _temporary_sides(low: SectionCurve, p: NeckParams) -> tuple[np.ndarray, np.ndarray]:
@@ -216,20 +238,20 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
     if f0 is None:
         f0 = extreme(best, (0.0, -1.0, 0.0))
     sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - p.profile_region_mm[0], f0[2] + p.profile_region_mm[1])
-    front, span = None, None
+    front, span, note = None, None, None
     if sag is not None:
         if p.front_recess == "local_max":
             front = _local_max_y(sag, f0, p)
         if front is None:
             hit = _innermost(sag, f0, p, tol)
-            front, span = (None, None) if hit is None else hit
+            front, span, note = (None, None, None) if hit is None else hit
     if front is None:
         out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",
                                         ("no recess found on the sagittal profile",))
         front = f0
     else:
-        out["front_neck"] = Landmark.at("front_neck", front,
-                                        "innermost point of the sagittal profile below the minimum neck girth",
+        how = "innermost point of the sagittal profile below the minimum neck girth"
+        out["front_neck"] = Landmark.at("front_neck", front, how + (f" (most posterior: {note})" if note else ""),
                                         height_range=span)
     # step 5-6: neck line and side neck points
     neck_line = None

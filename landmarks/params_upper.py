@@ -40,6 +40,15 @@ class NeckParams:
             bodies, which calibration removes), one to 110 mm scatters the thin
             bodies (SD 8 mm).
         min_recess_mm: a hollow shallower than this is no front neck point.
+        front_max_rise_mm: the hull point may lie at most this far above the
+            most posterior point of the window (the study's literal "innermost
+            point").  Higher, the hull chord runs from a neck leaning forward
+            over the chest down to the breast and its deepest point slides up
+            the neck; the most posterior point is used instead.  On the anny
+            test bodies this is what the two heavy bodies leaning forward need
+            (hull 45 mm above the most posterior point, +13 to +18 mm against
+            the reference, other heavy bodies -31); any value from 5 to 40 mm
+            gives the same points there.
         profile_region_mm: (below, above) the step-2 front point, the part of
             the scan the sagittal profile is cut from.
         profile_bin_mm: the front profile is the part of the sagittal loop in
@@ -74,6 +83,7 @@ class NeckParams:
     deviation_search_mm: float = 120.0
     front_window_mm: tuple[float, float] = (10.0, 150.0)
     min_recess_mm: float = 1.0
+    front_max_rise_mm: float = 20.0
     profile_region_mm: tuple[float, float] = (250.0, 150.0)
     profile_bin_mm: float = 2.0
     neck_line_region_mm: float = 150.0
@@ -93,6 +103,8 @@ class NeckParams:
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if self.profile_bin_mm <= 0:
             raise ParameterError("neck.profile_bin_mm must be positive")
+        if self.front_max_rise_mm < 0:
+            raise ParameterError("neck.front_max_rise_mm must be 0 or more")
         _check_span("neck.front_window_mm", self.front_window_mm, self.profile_region_mm[0], "profile_region_mm[0]")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
             raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")

@@ -9,18 +9,32 @@ from surfacing import ClosedCurve, Plane, SectionCurve
 F0 = np.array([0.0, -150.0, 1400.0])  # front point of the minimum neck girth
 
 
-def _leaning_profile(z_hollow=1320.0, depth=15.0, width=12.0, lean=1.0, thickness=120.0):
-    """Sagittal loop of a neck leaning forward by ``lean`` (dy/dz, 45 deg at 1):
-    the front runs backward as it falls, with a Gaussian hollow ``depth`` mm
-    deep at ``z_hollow``; the back is ``thickness`` mm behind it."""
-    z = np.linspace(1450.0, 1150.0, 600)
-    front = F0[1] + (F0[2] - z) * lean + depth * np.exp(-(((z - z_hollow) / width) ** 2))
+def _loop(z, front, thickness=120.0):
+    """Sagittal loop whose front profile is ``front`` (y at heights ``z``,
+    falling) and whose back is ``thickness`` mm behind it."""
     back = front + thickness
     y = np.concatenate([front, back[::-1]])
     zz = np.concatenate([z, z[::-1]])
     plane = Plane.vertical(F0, 0.0)
     local = plane.to_local(np.column_stack([np.zeros_like(y), y, zz]))
     return SectionCurve(plane, ClosedCurve.fit(local[:, :2]), "torso")
+
+
+def _leaning_profile(z_hollow=1320.0, depth=15.0, width=12.0, lean=1.0):
+    """A neck leaning forward by ``lean`` (dy/dz, 45 deg at 1): the front runs
+    backward as it falls, with a Gaussian hollow ``depth`` mm deep at ``z_hollow``."""
+    z = np.linspace(1450.0, 1150.0, 600)
+    return _loop(z, F0[1] + (F0[2] - z) * lean + depth * np.exp(-(((z - z_hollow) / width) ** 2)))
+
+
+def _forward_over_chest(z_corner=1290.0, chest_slope=0.25):
+    """A neck leaning far forward over a heavy chest: from F0 the front runs
+    back along a quarter sine, vertical at ``z_corner`` (95 mm behind F0), below
+    which the chest comes forward ``chest_slope`` mm per mm."""
+    z = np.linspace(1450.0, 1150.0, 600)
+    s = np.clip((F0[2] - z) / (F0[2] - z_corner), 0.0, 1.0)
+    front = F0[1] + 95.0 * np.sin(0.5 * np.pi * s) - np.clip(z_corner - z, 0.0, None) * chest_slope
+    return _loop(z, front)
 
 
 def test_front_half_follows_the_lean():
@@ -35,11 +49,23 @@ def test_front_half_follows_the_lean():
 
 def test_innermost_point_of_a_forward_neck_is_the_hollow():
     p = NeckParams()
-    found, (lo, hi) = _innermost(_leaning_profile(), F0, p, 1.0)
+    found, (lo, hi), note = _innermost(_leaning_profile(), F0, p, 1.0)
     assert abs(found[2] - 1320.0) < 2.0 and lo <= found[2] <= hi
     # the hollow lies 95 mm behind F0: behind the upper neck's centre, which a
     # fixed front/back split at the neck's centre depth would have cut off
     assert found[1] > F0[1] + 60.0
+    # the profile still runs backward at the window's end: no most posterior
+    # point of its own to replace the hollow
+    assert note is None
+
+
+def test_neck_leaning_over_the_chest_gives_its_most_posterior_point():
+    sag = _forward_over_chest()
+    found, (lo, hi), note = _innermost(sag, F0, NeckParams(), 1.0)
+    assert abs(found[2] - 1290.0) < 3.0 and lo <= found[2] <= hi and note
+    # the hull alone (a rise limit never reached) slides up the neck
+    hull, _, none = _innermost(sag, F0, NeckParams(front_max_rise_mm=1e3), 1.0)
+    assert hull[2] > 1300.0 and none is None
 
 
 def test_no_hollow_no_point():
