@@ -155,7 +155,12 @@ class ArmscyeParams:
             this far below the temporary axilla to this far above the shoulder.
         axilla_medial_mm: the axilla is the lowest armscye point at most this
             far medial of the temporary axilla.
-        axilla_below_temporary_mm: ... and at most this far below it.
+        axilla_below_temporary_mm: ... and at most this far below it (three
+            stack steps: the temporary axilla is the highest section holding
+            the arm apart, so the armpit lies just below it; a lower minimum is
+            a noise dip or a scanner hole on the torso side).  On the 50 test
+            scans 6 mm rather than 12 takes the axilla height SD from 4.0 to
+            3.0 mm (clean scans 2.6 -> 1.9, noisy and holed 5.9 -> 4.7).
         min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored when
             the arm is looked for as a loop of its own.
         shoulder_region_below_mm: the shoulder sections are cut from the scan
@@ -204,7 +209,7 @@ class ArmscyeParams:
     crease_radius_mm: float = 40.0
     armscye_below_mm: float = 40.0
     axilla_medial_mm: float = 8.0
-    axilla_below_temporary_mm: float = 12.0
+    axilla_below_temporary_mm: float = 6.0
     min_arm_area_mm2: float = 500.0
     shoulder_region_below_mm: float = 200.0
     shoulder_reach_mm: float = 150.0
