@@ -58,6 +58,7 @@ class ArmscyeResult:
     landmarks: dict[str, Landmark]
     armscye: SectionCurve | None = None
     temporary_axilla: tuple[float, float, float] | None = None
+    arm_gap_mm: float | None = None
 
 
 def _missing(side: str, reason: str) -> ArmscyeResult:
@@ -66,27 +67,43 @@ def _missing(side: str, reason: str) -> ArmscyeResult:
 
 def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None:
     """Midpoint of the arm-torso gap in the highest section where the arm is separate."""
-    from scipy.spatial import cKDTree
-
     lo, hi = (f * body.scan.stature for f in p.search_range)
-    label = f"arm_{side}"
     best = None
     for i, z in enumerate(body.heights):
         if not lo <= z <= hi:
             continue
-        sec = body.stack[i]
-        torso = sec.torso
-        arms = [lp for lp in sec.loops if lp.label == label and lp.area > p.min_arm_area_mm2]
-        if torso is None or not arms:
-            continue
-        arm = max(arms, key=lambda lp: lp.area)
-        # closest pair of points between the arm and the torso loops
-        d, j = cKDTree(torso.points).query(arm.points)
-        k = int(np.argmin(d))
-        mid = 0.5 * (arm.points[k] + torso.points[j[k]])
-        if best is None or z > best[2]:
-            best = np.array([mid[0], mid[1], z])
+        gap = _arm_torso_gap(body.stack[i], side, p)
+        if gap is not None and (best is None or z > best[2]):
+            best = np.array([gap[1][0], gap[1][1], z])
     return best
+
+
+def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray] | None:
+    """The gap (mm) between the arm's own loop and the torso loop of a stack
+    section, and the point halfway across it (None: no arm loop of its own)."""
+    from scipy.spatial import cKDTree
+
+    torso = sec.torso
+    arms = [lp for lp in sec.loops if lp.label == f"arm_{side}" and lp.area > p.min_arm_area_mm2]
+    if torso is None or not arms:
+        return None
+    arm = max(arms, key=lambda lp: lp.area)
+    # closest pair of points between the arm and the torso loops
+    d, j = cKDTree(torso.points).query(arm.points)
+    k = int(np.argmin(d))
+    return float(d[k]), 0.5 * (arm.points[k] + torso.points[j[k]])
+
+
+def arm_gap(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
+    """Median gap (mm) between the arm and the torso in the stack sections
+    ``arm_gap_span_mm`` below the temporary axilla: 0 where the arm is no loop
+    of its own (it touches the torso); None without sections there."""
+    zs = body.heights
+    sel = np.flatnonzero((zs >= ax[2] - p.arm_gap_span_mm[1]) & (zs <= ax[2] - p.arm_gap_span_mm[0]))
+    if not len(sel):
+        return None
+    gaps = [_arm_torso_gap(body.stack[i], side, p) for i in sel]
+    return float(np.median([0.0 if g is None else g[0] for g in gaps]))
 
 
 def coronal_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None:
@@ -298,6 +315,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
     angle = arm_abduction(body, ax0, side, p)
+    gap = arm_gap(body, ax0, side, p)
     shift = shoulder_shift(angle, p)
     sh_note = note if angle is not None else note + (
         "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",)
@@ -316,7 +334,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     if arm is None:
         for k in _IDS[1:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "no armscye curve")
-        return ArmscyeResult(out, None, tuple(ax0))
+        return ArmscyeResult(out, None, tuple(ax0), gap)
     axilla = _lowest_near(arm, ax0, sgn, p.axilla_medial_mm, p.axilla_below_temporary_mm)
     if axilla is None or axilla[2] < ax0[2] - p.armscye_below_mm + 2.0:
         # the plane ran down the arm: the curve is cut at the region's floor
@@ -332,7 +350,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     if fold is None:
         for k in _IDS[2:]:
             out[f"{k}_{side}"] = Landmark.missing(f"{k}_{side}", "the armscye width never settles")
-        return ArmscyeResult(out, arm, tuple(ax0))
+        return ArmscyeResult(out, arm, tuple(ax0), gap)
     lean_note = (("no centre back below the armpit to measure the lean from: back fold measured in world y",)
                  if by_lean and slope is None else ())
     for name, pt in (("front_axilla_fold", fold[0]), ("back_axilla_fold", fold[1])):
@@ -349,4 +367,4 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
             out[lid] = Landmark.at(lid, pts[pick(pts[:, 1])], "armscye curve at half the shoulder-fold height")
         else:
             out[lid] = Landmark.missing(lid, "the armscye curve does not reach that height")
-    return ArmscyeResult(out, arm, tuple(ax0))
+    return ArmscyeResult(out, arm, tuple(ax0), gap)

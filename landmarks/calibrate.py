@@ -30,11 +30,13 @@ from scipy import stats
 
 from surfacing import ParameterError
 
-from .corrections import CorrectionRule, Profile
+from .corrections import FACTORS, CorrectionRule, Profile
 from .neck import DEVIATION_LANDMARKS, deviation_sweep
 from .paramfile import toml_value as q
 
-#: Groupings a landmark's offsets may follow ("all": one offset for every body).
+#: Groupings a landmark's offsets may follow by default ("all": one offset for
+#: every body): the study's factors.  "arms" (arm gap, ours) can be added with
+#: ``CalibrationParams.groupings``.
 GROUPINGS = ("all", "bmi", "neck", "shoulder", "upper_body")
 
 
@@ -60,6 +62,12 @@ class CalibrationParams:
             this fraction (1: never).  Stricter than ``parameter_min_gain``:
             the first grouping's offsets were fitted with every body, so this
             held-out error is a little optimistic.
+        groupings: the groupings a landmark's offsets may follow.  Adding
+            "arms" (arms close / apart) is left to the user: on the 50 test
+            scans, calibrated without the body under test, it took the arms
+            touching bodies' shoulder from +3.3 to +1.3 mm but cost the
+            shoulder-slope groups more than that (cells meeting the target 260
+            -> 256 of 308).
     """
 
     min_group_n: int = 3
@@ -68,8 +76,11 @@ class CalibrationParams:
     deviation_grid: tuple[float, ...] = (0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25)
     parameter_min_gain: float = 0.1
     second_grouping_min_gain: float = 0.25
+    groupings: tuple[str, ...] = GROUPINGS
 
     def __post_init__(self) -> None:
+        if not self.groupings or any(g not in FACTORS for g in self.groupings):
+            raise ParameterError(f"groupings must be some of {', '.join(FACTORS)}, got {self.groupings}")
         if self.min_group_n < 2:
             raise ParameterError(f"min_group_n must be at least 2, got {self.min_group_n}")
         if not 0 < self.max_p <= 1:
@@ -214,7 +225,7 @@ def _best_grouping(d: np.ndarray, rows: list[Sample], params: CalibrationParams,
                    exclude: tuple[str, ...] = ()) -> tuple[float, str, dict]:
     """(held-out squared error, grouping, offsets) of the grouping that predicts best."""
     best = None
-    for grouping in (g for g in GROUPINGS if g not in exclude):
+    for grouping in (g for g in params.groupings if g not in exclude):
         g = np.array([_group_of(s, grouping) for s in rows])
         err = _loo_error(d, g, params)
         if best is None or err < best[0] - 1e-9:

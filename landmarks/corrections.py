@@ -2,7 +2,8 @@
 
 A profile is a list of ``[[correction]]`` tables, each applying to the
 landmarks it lists when the body falls in ``group`` of ``factor`` ("bmi",
-"neck", "shoulder", "upper_body"; or "all", every body), either as an ``offset_mm`` added to the
+"neck", "shoulder", "upper_body", "arms" (close/apart, not a study factor); or
+"all", every body), either as an ``offset_mm`` added to the
 position or as a ``parameter`` of the method set to ``value`` before the
 landmark is found again.  ``study`` (the published corrections) and ``none``
 ship with scanblock; a user passes a file of their own for their scanner.
@@ -19,7 +20,8 @@ from surfacing import ParameterError
 
 from .results import Correction, Landmark, ShapeFactors
 
-_FACTORS = ("all", "bmi", "neck", "shoulder", "upper_body")  # "all" (group "all"): every body
+#: Factors a rule may name ("all", group "all": every body).
+FACTORS = ("all", "bmi", "neck", "shoulder", "upper_body", "arms")
 
 
 @dataclass(frozen=True)
@@ -74,8 +76,8 @@ def load_profile(name_or_path: str) -> Profile:
             lms = tuple(str(x) for x in r["landmarks"])
         except (KeyError, TypeError) as exc:
             raise ParameterError(f"{where}: correction {i + 1} needs factor, group and landmarks") from exc
-        if factor not in _FACTORS:
-            raise ParameterError(f"{where}: correction {i + 1}: factor must be one of {', '.join(_FACTORS)}")
+        if factor not in FACTORS:
+            raise ParameterError(f"{where}: correction {i + 1}: factor must be one of {', '.join(FACTORS)}")
         off = r.get("offset_mm")
         if off is not None and len(off) != 3:
             raise ParameterError(f"{where}: correction {i + 1}: offset_mm needs three numbers")

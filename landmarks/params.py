@@ -110,6 +110,12 @@ class ShapeParams:
             "raised", >= sloped is "sloped".
         upper_body_forward_deg, upper_body_backward_deg: upper-body slope
             <= forward is "forward", >= backward is "backward".
+        arms_close_mm: an arm gap (not a study factor: the median gap between
+            arm and torso below the armpit, mean of both sides) at or below
+            this is "close", else "apart".  Arms held close to the body move
+            the armpit points; a calibration can learn that per group.  On the
+            test bodies arms apart give 6-27 mm (one with sloped shoulders and
+            a high BMI 3.7), arms touching 2.6-3.5 (a thin body 7.7).
     """
 
     density_kg_l: float = 1.01
@@ -126,6 +132,11 @@ class ShapeParams:
     shoulder_sloped_deg: float = 26.0
     upper_body_forward_deg: float = 9.5
     upper_body_backward_deg: float = 13.6
+    arms_close_mm: float = 5.0
+
+    def __post_init__(self) -> None:
+        if self.arms_close_mm < 0:
+            raise ParameterError("shape.arms_close_mm must be 0 or more")
 
 
 @dataclass(frozen=True)

@@ -192,6 +192,9 @@ class ArmscyeParams:
             shoulder reference lies 57.4 - 0.68 x angle mm lateral of the
             temporary axilla (SD 2.1 mm about that line, 4.9 mm about a fixed
             40 mm): set on those bodies, so their accuracy figures are in-sample.
+        arm_gap_span_mm: (from, to) depth below the temporary axilla of the
+            stack sections whose arm-to-torso gaps give the body's arm gap
+            (a shape factor, :attr:`landmarks.ShapeFactors.arm_gap_mm`).
     """
 
     search_range: tuple[float, float] = (0.62, 0.85)
@@ -223,6 +226,7 @@ class ArmscyeParams:
     shoulder_reference_abduction_deg: float = 25.0
     shoulder_abduction_limits_deg: tuple[float, float] = (0.0, 45.0)
     shoulder_adduction_shift_mm_per_deg: float = 0.68
+    arm_gap_span_mm: tuple[float, float] = (20.0, 80.0)
 
     def __post_init__(self) -> None:
         if self.fold_mode not in ("width", "ends"):
@@ -237,6 +241,7 @@ class ArmscyeParams:
         if self.fold_back_line_min_sections < 2:
             raise ParameterError("armscye.fold_back_line_min_sections must be at least 2")
         _check_span("armscye.shoulder_abduction_span_mm", self.shoulder_abduction_span_mm)
+        _check_span("armscye.arm_gap_span_mm", self.arm_gap_span_mm)
         lo, hi = self.shoulder_abduction_limits_deg
         if not -90.0 < lo <= self.shoulder_reference_abduction_deg <= hi < 90.0:
             raise ParameterError("armscye.shoulder_abduction_limits_deg must be (low, high) within (-90, 90) "

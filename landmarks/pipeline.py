@@ -113,11 +113,14 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     t["neck"] = time.perf_counter()
     ax_z = []
     ax_x: dict[str, float | None] = {"left": None, "right": None}
+    gaps: list[float] = []
     for side in ("left", "right"):
         r = find_armscye(body, side, params.armscye)
         lm.update(r.landmarks)
         if r.armscye is not None:
             curves[f"armscye_{side}"] = r.armscye
+        if r.arm_gap_mm is not None:
+            gaps.append(r.arm_gap_mm)
         if r.temporary_axilla is not None:
             ax_z.append(r.temporary_axilla[2])
             ax_x[side] = float(r.temporary_axilla[0])
@@ -134,7 +137,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     for side in ("left", "right"):
         lm.update(find_back(body, side, lm, params.back, tol))
     t["back"] = time.perf_counter()
-    factors = shape_factors(body, lm, params.shape, weight_kg)
+    factors = shape_factors(body, lm, params.shape, weight_kg, float(np.mean(gaps)) if gaps else None)
     t["shape"] = time.perf_counter()
     rules = active_rules(prof, factors)
     done: list[Correction] = []

@@ -87,10 +87,12 @@ class ShapeFactors:
     shoulder_slope_deg: float | None
     upper_body_slope_deg: float | None
     groups: dict = field(default_factory=dict)
+    arm_gap_mm: float | None = None  # not a study factor: see ShapeParams.arms_close_mm
 
     def to_dict(self) -> dict:
         return {
             "bmi": self.bmi, "bmi_source": self.bmi_source, "neck_slope": self.neck_slope,
             "shoulder_slope_deg": self.shoulder_slope_deg,
-            "upper_body_slope_deg": self.upper_body_slope_deg, "groups": dict(self.groups),
+            "upper_body_slope_deg": self.upper_body_slope_deg, "arm_gap_mm": self.arm_gap_mm,
+            "groups": dict(self.groups),
         }

@@ -12,6 +12,9 @@
   neck to shoulder point, seen from the front; the mean of both sides.
 * Upper-body slope: the angle (deg) from the vertical of the line from back
   waist to back protrusion point, seen from the side; the mean of both sides.
+* Arm gap (ours, not the study's): the median gap between arm and torso below
+  the armpit (:func:`landmarks.armscye.arm_gap`), the mean of both sides;
+  groups "close" and "apart".
 """
 
 from __future__ import annotations
@@ -79,8 +82,9 @@ def _pos(lm: dict[str, Landmark], k: str) -> np.ndarray | None:
 
 
 def shape_factors(body: Body, lm: dict[str, Landmark], p: ShapeParams,
-                  weight_kg: float | None = None) -> ShapeFactors:
-    """Compute the factors from uncorrected landmarks and classify them."""
+                  weight_kg: float | None = None, arm_gap_mm: float | None = None) -> ShapeFactors:
+    """Compute the factors from uncorrected landmarks and classify them
+    (``arm_gap_mm``: measured by the armscye step, None if it was not)."""
     h_m = body.scan.stature / 1000.0
     if weight_kg is not None:
         bmi, src = weight_kg / h_m**2, "weight given"
@@ -112,5 +116,6 @@ def shape_factors(body: Body, lm: dict[str, Landmark], p: ShapeParams,
         "shoulder": _group(shoulder, p.shoulder_raised_deg, p.shoulder_sloped_deg, ("raised", "normal", "sloped"), True),
         "upper_body": _group(upper, p.upper_body_forward_deg, p.upper_body_backward_deg,
                              ("forward", "normal", "backward"), True),
+        "arms": None if arm_gap_mm is None else ("close" if arm_gap_mm <= p.arms_close_mm else "apart"),
     }
-    return ShapeFactors(float(bmi), src, neck, shoulder, upper, groups)
+    return ShapeFactors(float(bmi), src, neck, shoulder, upper, groups, arm_gap_mm)

@@ -31,7 +31,7 @@ from .output import atomic_write, write_json, write_text
 SCAN_EXTENSIONS = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".xyz", ".csv", ".txt")
 #: Shape-factor columns of the aggregated CSV (after source and status).
 SHAPE_COLUMNS = ("stature_mm", "bmi", "bmi_source", "neck_slope", "shoulder_slope_deg", "upper_body_slope_deg",
-                 "group_bmi", "group_neck", "group_shoulder", "group_upper_body")
+                 "arm_gap_mm", "group_bmi", "group_neck", "group_shoulder", "group_upper_body", "group_arms")
 
 
 @dataclass(frozen=True)
@@ -169,8 +169,8 @@ def _row(name: str, source: str, status: str, meas: dict | None, ids: list[str])
     row = {"name": name, "source": source, "status": status}
     if meas is not None:
         sh, g = meas.get("shape", {}), meas.get("groups", {})
-        row.update({"stature_mm": meas.get("stature_mm"), **{k: sh.get(k) for k in SHAPE_COLUMNS[1:6]},
-                    **{f"group_{k}": g.get(k) for k in ("bmi", "neck", "shoulder", "upper_body")}})
+        row.update({"stature_mm": meas.get("stature_mm"), **{k: sh.get(k) for k in SHAPE_COLUMNS[1:7]},
+                    **{f"group_{k}": g.get(k) for k in ("bmi", "neck", "shoulder", "upper_body", "arms")}})
         row.update({k: meas["measurements"].get(k, {}).get("value") for k in ids})
     return row
 

@@ -138,7 +138,8 @@ def page(result, ms, block, pictures: list[Path], block_svg: str | None, warning
         ["neck slope", "-" if f.neck_slope is None else f"{f.neck_slope:.3f}"],
         ["shoulder slope (deg)", "-" if f.shoulder_slope_deg is None else f"{f.shoulder_slope_deg:.1f}"],
         ["upper-body slope (deg)", "-" if f.upper_body_slope_deg is None else f"{f.upper_body_slope_deg:.1f}"],
-        *[[f"group: {k}", v] for k, v in f.groups.items()], ["correction profile", result.profile]])
+        ["arm gap (mm)", "-" if f.arm_gap_mm is None else f"{f.arm_gap_mm:.1f}"],
+        *[[f"group: {k}", "-" if v is None else v] for k, v in f.groups.items()], ["correction profile", result.profile]])
     meas = _table(["measurement", "value", "unit", "type", "ISO tol. (mm)", "Seamly2D", "FreeSewing", "note"],
                   [[k, "-" if m.value is None else f"{m.value:.1f}", CATALOGUE[k].unit, CATALOGUE[k].kind,
                     CATALOGUE[k].tolerance_mm or "-", CATALOGUE[k].seamly2d or "", CATALOGUE[k].freesewing or "",

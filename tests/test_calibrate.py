@@ -103,6 +103,8 @@ def test_cli_calibrate_user_errors(tmp_path, sample_paths):
     assert not (tmp_path / "p.toml").exists()
     r = _run("calibrate", tmp_path / "missing", "--reference", ref, "--out", tmp_path / "p.toml")
     assert r.returncode == 2 and "no such file" in r.stderr and not (tmp_path / "p.toml").exists()
+    r = _run("calibrate", tmp_path / "lm", "--reference", ref, "--out", tmp_path / "p.toml", "--groupings", "all,posture")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "groupings" in r.stderr
     ref.write_text("subject,height\nx,1\n")
     r = _run("calibrate", tmp_path / "lm", "--reference", ref, "--out", tmp_path / "p.toml")
     assert r.returncode == 2 and "no landmark columns" in r.stderr

@@ -64,6 +64,9 @@ def test_bmi_from_volume_matches_the_generated_bodies(results):
     for name, r in results.items():
         assert r.factors.bmi == pytest.approx(want[name], abs=0.2)
     assert [results[n].factors.groups["bmi"] for n in want] == ["thin", "normal", "obese"]
+    # the samples hold their arms apart (make_sample_scans.py's A pose): measured
+    # gaps are positive and put every body in the "apart" group
+    assert all(r.factors.arm_gap_mm > 5.0 and r.factors.groups["arms"] == "apart" for r in results.values())
 
 
 def test_frames_and_units_carry_through(average_path, results):
