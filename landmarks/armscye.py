@@ -61,8 +61,8 @@ class ArmscyeResult:
     arm_gap_mm: float | None = None
 
 
-def _missing(side: str, reason: str) -> ArmscyeResult:
-    return ArmscyeResult({f"{k}_{side}": Landmark.missing(f"{k}_{side}", reason) for k in _IDS})
+def _missing(side: str, reason: str, gap: float | None = None) -> ArmscyeResult:
+    return ArmscyeResult({f"{k}_{side}": Landmark.missing(f"{k}_{side}", reason) for k in _IDS}, arm_gap_mm=gap)
 
 
 def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | None:
@@ -97,10 +97,12 @@ def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray]
 def arm_gap(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
     """Median gap (mm) between the arm and the torso in the stack sections
     ``arm_gap_span_mm`` below the temporary axilla: 0 where the arm is no loop
-    of its own (it touches the torso); None without sections there."""
+    of its own (it touches the torso); sections without a torso loop (a hole)
+    are left out; None without sections there."""
     zs = body.heights
-    sel = np.flatnonzero((zs >= ax[2] - p.arm_gap_span_mm[1]) & (zs <= ax[2] - p.arm_gap_span_mm[0]))
-    if not len(sel):
+    sel = [i for i in np.flatnonzero((zs >= ax[2] - p.arm_gap_span_mm[1]) & (zs <= ax[2] - p.arm_gap_span_mm[0]))
+           if body.stack[i].torso is not None]
+    if not sel:
         return None
     gaps = [_arm_torso_gap(body.stack[i], side, p) for i in sel]
     return float(np.median([0.0 if g is None else g[0] for g in gaps]))
@@ -321,7 +323,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",)
     sh = _shoulder(body, ax0, sgn, p, shift)
     if sh is None:
-        return _missing(side, "no shoulder sections found")
+        return _missing(side, "no shoulder sections found", gap)
     d = sh - ax0
     n = np.cross(d, (0.0, 1.0, 0.0))
     n = n / np.linalg.norm(n) * (1.0 if n[0] * sgn > 0 else -1.0)

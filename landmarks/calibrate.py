@@ -134,7 +134,7 @@ def _offsets(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> dict[str, fl
     out = {}
     for grp in np.unique(g):
         x = d[g == grp]
-        if len(x) < p.min_group_n:
+        if grp == _UNGROUPED or len(x) < p.min_group_n:
             continue
         if float(np.std(x, ddof=1)) == 0.0:
             pval = 0.0 if x.mean() != 0 else 1.0
@@ -153,7 +153,7 @@ def _loo_error(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> float:
     for grp in np.unique(g):
         x = d[g == grp]
         n = len(x) - 1  # the group without the held-out body
-        if n < p.min_group_n:
+        if grp == _UNGROUPED or n < p.min_group_n:
             sse += float((x ** 2).sum())
             continue
         m = (x.sum() - x) / n
@@ -208,8 +208,10 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         chosen = [(grouping, offs)]
         # a second grouping on what the first leaves (rules of both add up)
         left = d + np.array([offs.get(_group_of(s, grouping), 0.0) for s in bodies])
-        if offs and params.second_grouping_min_gain < 1:
-            err2, grouping2, offs2 = _best_grouping(left, bodies, params, exclude=(grouping, "all"))
+        second = (_best_grouping(left, bodies, params, exclude=(grouping, "all"))
+                  if offs and params.second_grouping_min_gain < 1 else None)
+        if second is not None:  # None: no grouping left to try
+            err2, grouping2, offs2 = second
             if offs2 and err2 <= (1.0 - params.second_grouping_min_gain) * float((left ** 2).sum()):
                 chosen.append((grouping2, offs2))
         rules += [CorrectionRule(g, grp, (lid,), (0.0, 0.0, round(off, 2)))
@@ -217,13 +219,22 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
     return Profile(name, description, tuple(rules))
 
 
+#: The group of a body whose factor was not measured (or a landmark file that
+#: predates the factor): it gets no offset and no rule is written for it.
+_UNGROUPED = ""
+
+
 def _group_of(s: Sample, grouping: str) -> str:
-    return "all" if grouping == "all" else str(s.groups.get(grouping, "?"))
+    if grouping == "all":
+        return "all"
+    g = s.groups.get(grouping)
+    return _UNGROUPED if g is None else str(g)
 
 
 def _best_grouping(d: np.ndarray, rows: list[Sample], params: CalibrationParams,
-                   exclude: tuple[str, ...] = ()) -> tuple[float, str, dict]:
-    """(held-out squared error, grouping, offsets) of the grouping that predicts best."""
+                   exclude: tuple[str, ...] = ()) -> tuple[float, str, dict] | None:
+    """(held-out squared error, grouping, offsets) of the grouping that predicts
+    best (None when ``exclude`` leaves none)."""
     best = None
     for grouping in (g for g in params.groupings if g not in exclude):
         g = np.array([_group_of(s, grouping) for s in rows])

@@ -20,8 +20,16 @@ from surfacing import ParameterError
 
 from .results import Correction, Landmark, ShapeFactors
 
-#: Factors a rule may name ("all", group "all": every body).
-FACTORS = ("all", "bmi", "neck", "shoulder", "upper_body", "arms")
+#: Factors a rule may name ("all", group "all": every body) and their groups.
+GROUPS = {
+    "all": ("all",),
+    "bmi": ("thin", "normal", "obese"),
+    "neck": ("forward", "normal", "backward"),
+    "shoulder": ("raised", "normal", "sloped"),
+    "upper_body": ("forward", "normal", "backward"),
+    "arms": ("close", "apart"),
+}
+FACTORS = tuple(GROUPS)
 
 
 @dataclass(frozen=True)
@@ -78,6 +86,9 @@ def load_profile(name_or_path: str) -> Profile:
             raise ParameterError(f"{where}: correction {i + 1} needs factor, group and landmarks") from exc
         if factor not in FACTORS:
             raise ParameterError(f"{where}: correction {i + 1}: factor must be one of {', '.join(FACTORS)}")
+        if group not in GROUPS[factor]:
+            raise ParameterError(f"{where}: correction {i + 1}: group of {factor} must be one of "
+                                 f"{', '.join(GROUPS[factor])}, got {group!r}")
         off = r.get("offset_mm")
         if off is not None and len(off) != 3:
             raise ParameterError(f"{where}: correction {i + 1}: offset_mm needs three numbers")

@@ -121,7 +121,7 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, p: NeckParams,
         k = int(np.argmax(d))
         if d[k] > depth:
             best, depth = (w[k], flat_range(w[:, 2], d, k, tol), None), d[k]
-    post = _most_posterior(w, p.min_recess_mm)
+    post = _most_posterior(w, p.front_posterior_recess_mm)
     if best is not None and post is not None and best[0][2] > w[post, 2] + p.front_max_rise_mm:
         # the chord bridges a neck leaning forward over the chest: its deepest
         # point slid up the neck, above the profile's own innermost point
@@ -130,14 +130,14 @@ def _innermost(sag: SectionCurve, f0: np.ndarray, p: NeckParams,
     return best
 
 
-def _most_posterior(w: np.ndarray, min_recess: float) -> int | None:
-    """Index of the most posterior sample of a window of the front profile
-    (ordered by height) if the profile comes forward by ``min_recess`` on both
-    sides of it within the window, else None (a profile still running backward
-    at the window's end has no innermost point of its own)."""
+def _most_posterior(w: np.ndarray, recess: float) -> int | None:
+    """Index of the most posterior sample of a window of the front profile if
+    the profile comes forward by ``recess`` at the window's lowest and highest
+    samples, else None (a profile still running backward at, or only turning
+    near, the window's end has no innermost point of its own)."""
     k = int(np.argmax(w[:, 1]))
     lo, hi = int(np.argmin(w[:, 2])), int(np.argmax(w[:, 2]))
-    if min(w[k, 1] - w[lo, 1], w[k, 1] - w[hi, 1]) < min_recess:
+    if min(w[k, 1] - w[lo, 1], w[k, 1] - w[hi, 1]) < recess:
         return None
     return k
 

@@ -111,7 +111,7 @@ class ShapeParams:
         upper_body_forward_deg, upper_body_backward_deg: upper-body slope
             <= forward is "forward", >= backward is "backward".
         arms_close_mm: an arm gap (not a study factor: the median gap between
-            arm and torso below the armpit, mean of both sides) at or below
+            arm and torso below the armpit, mean of the sides measured) at or below
             this is "close", else "apart".  Arms held close to the body move
             the armpit points; a calibration can learn that per group.  On the
             test bodies arms apart give 6-27 mm (one with sloped shoulders and

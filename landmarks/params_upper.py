@@ -49,6 +49,11 @@ class NeckParams:
             (hull 45 mm above the most posterior point, +13 to +18 mm against
             the reference, other heavy bodies -31); any value from 5 to 40 mm
             gives the same points there.
+        front_posterior_recess_mm: ... and only where the profile comes
+            forward by at least this much above and below that most posterior
+            point within the window (there 8-10 mm: the chest below, the
+            forward neck above).  A profile that only starts to come forward
+            near the window's end keeps the hull's hollow.
         profile_region_mm: (below, above) the step-2 front point, the part of
             the scan the sagittal profile is cut from.
         profile_bin_mm: the front profile is the part of the sagittal loop in
@@ -84,6 +89,7 @@ class NeckParams:
     front_window_mm: tuple[float, float] = (10.0, 150.0)
     min_recess_mm: float = 1.0
     front_max_rise_mm: float = 20.0
+    front_posterior_recess_mm: float = 5.0
     profile_region_mm: tuple[float, float] = (250.0, 150.0)
     profile_bin_mm: float = 2.0
     neck_line_region_mm: float = 150.0
@@ -103,8 +109,8 @@ class NeckParams:
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if self.profile_bin_mm <= 0:
             raise ParameterError("neck.profile_bin_mm must be positive")
-        if self.front_max_rise_mm < 0:
-            raise ParameterError("neck.front_max_rise_mm must be 0 or more")
+        if self.front_max_rise_mm < 0 or self.front_posterior_recess_mm < 0:
+            raise ParameterError("neck.front_max_rise_mm and neck.front_posterior_recess_mm must be 0 or more")
         _check_span("neck.front_window_mm", self.front_window_mm, self.profile_region_mm[0], "profile_region_mm[0]")
         if not 0 < self.tilt_step_deg <= self.tilt_max_deg:
             raise ParameterError("neck.tilt_step_deg must be positive and at most tilt_max_deg")
@@ -156,9 +162,10 @@ class ArmscyeParams:
         axilla_medial_mm: the axilla is the lowest armscye point at most this
             far medial of the temporary axilla.
         axilla_below_temporary_mm: ... and at most this far below it (three
-            stack steps: the temporary axilla is the highest section holding
-            the arm apart, so the armpit lies just below it; a lower minimum is
-            a noise dip or a scanner hole on the torso side).  On the 50 test
+            steps of the 2 mm stack: the temporary axilla is the highest
+            section holding the arm apart, so the armpit's apex lies within a
+            step above it and the armscye's lowest point near it; a minimum
+            further down is a noise dip or a scanner hole on the torso side).  On the 50 test
             scans 6 mm rather than 12 takes the axilla height SD from 4.0 to
             3.0 mm (clean scans 2.6 -> 1.9, noisy and holed 5.9 -> 4.7).
         min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored when
@@ -242,6 +249,8 @@ class ArmscyeParams:
             raise ParameterError("armscye.fold_back_line_min_sections must be at least 2")
         _check_span("armscye.shoulder_abduction_span_mm", self.shoulder_abduction_span_mm)
         _check_span("armscye.arm_gap_span_mm", self.arm_gap_span_mm)
+        if not 0 <= self.axilla_below_temporary_mm < self.armscye_below_mm:
+            raise ParameterError("armscye.axilla_below_temporary_mm must be 0 or more and less than armscye_below_mm")
         lo, hi = self.shoulder_abduction_limits_deg
         if not -90.0 < lo <= self.shoulder_reference_abduction_deg <= hi < 90.0:
             raise ParameterError("armscye.shoulder_abduction_limits_deg must be (low, high) within (-90, 90) "

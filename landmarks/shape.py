@@ -13,7 +13,7 @@
 * Upper-body slope: the angle (deg) from the vertical of the line from back
   waist to back protrusion point, seen from the side; the mean of both sides.
 * Arm gap (ours, not the study's): the median gap between arm and torso below
-  the armpit (:func:`landmarks.armscye.arm_gap`), the mean of both sides;
+  the armpit (:func:`landmarks.armscye.arm_gap`), the mean of the sides measured;
   groups "close" and "apart".
 """
 

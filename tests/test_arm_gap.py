@@ -19,7 +19,7 @@ class _Stack:
     side, an arm circle (radius 45) ``gap(z)`` mm outside it; the arm is no
     loop of its own where the gap is None (it touches the torso)."""
 
-    def __init__(self, gap):
+    def __init__(self, gap, right=None):
         from surfacing.sections import Loop
 
         self.heights = np.arange(1000.0, 1210.0, 2.0)
@@ -27,9 +27,9 @@ class _Stack:
         for z in self.heights:
             torso = Loop(np.column_stack([100 * np.cos(_TH), 20 + 100 * np.sin(_TH)]), label="torso")
             loops = [torso]
-            g = gap(z)
-            if g is not None:
-                for side, sgn in (("left", 1.0), ("right", -1.0)):
+            for side, sgn, f in (("left", 1.0, gap), ("right", -1.0, right or gap)):
+                g = f(z)
+                if g is not None:
                     cx = sgn * (100.0 + g + 45.0)
                     loops.append(Loop(np.column_stack([cx + 45 * np.cos(_TH), 20 + 45 * np.sin(_TH)]),
                                       label=f"arm_{side}"))
@@ -39,9 +39,9 @@ class _Stack:
 @pytest.mark.parametrize("gap", [2.0, 12.0, 30.0])
 def test_arm_gap_is_the_gap_between_the_loops(gap):
     p = ArmscyeParams()
-    body = _Stack(lambda z: gap)
+    body = _Stack(lambda z: gap, right=lambda z: gap + 7.0)
     assert arm_gap(body, AXILLA, "left", p) == pytest.approx(gap, abs=1e-6)
-    assert arm_gap(body, AXILLA * [-1, 1, 1], "right", p) == pytest.approx(gap, abs=1e-6)
+    assert arm_gap(body, AXILLA * [-1, 1, 1], "right", p) == pytest.approx(gap + 7.0, abs=1e-6)
 
 
 def test_arm_touching_over_most_of_the_span_counts_as_no_gap():
@@ -59,6 +59,14 @@ def test_arm_touching_over_most_of_the_span_counts_as_no_gap():
         ShapeParams(arms_close_mm=-1.0)
 
 
+def test_sections_without_a_torso_loop_are_left_out():
+    p = ArmscyeParams()
+    body = _Stack(lambda z: 12.0)
+    for i in np.flatnonzero(body.heights > 1150.0):  # a scanner hole takes the torso of the upper half
+        body.stack[i].torso = None
+    assert arm_gap(body, AXILLA, "left", p) == pytest.approx(12.0, abs=1e-6)
+
+
 def test_calibration_learns_offsets_for_arms_held_close():
     rng = np.random.default_rng(3)
     samples = []
@@ -73,5 +81,14 @@ def test_calibration_learns_offsets_for_arms_held_close():
     assert rules[("arms", "close")] == pytest.approx(-4.0, abs=0.8)
     # not a study factor: the default groupings leave it out
     assert all(r.factor != "arms" for r in calibrate(samples).rules)
+    # bodies whose gap was not measured (or landmark files without the factor)
+    # get no offset and no rule of their own
+    for s in samples[1:3]:  # two bodies with arms apart
+        s.groups["arms"] = None
+    samples[3].groups.pop("arms")
+    got = calibrate(samples, params=params).rules
+    assert {(r.factor, r.group) for r in got} == {("arms", "close")}
+    # one grouping only: no second one to try
+    assert calibrate(samples, params=CalibrationParams(groupings=("arms",))).rules
     with pytest.raises(ParameterError):
         CalibrationParams(groupings=("all", "posture"))

@@ -68,6 +68,21 @@ def test_neck_leaning_over_the_chest_gives_its_most_posterior_point():
     assert hull[2] > 1300.0 and none is None
 
 
+def test_hollow_of_a_leaning_neck_is_kept_when_the_chest_turns_late():
+    # a real 15 mm hollow at 1320 on a neck leaning 45 deg; the chest starts
+    # coming forward (0.25 mm/mm) only 12 mm above the window's end, 3 mm by it
+    z = np.linspace(1450.0, 1150.0, 600)
+    front = (F0[1] + (F0[2] - z) + 15.0 * np.exp(-(((z - 1320.0) / 12.0) ** 2))
+             - 1.25 * np.clip(1262.0 - z, 0.0, None))
+    found, _, note = _innermost(_loop(z, front), F0, NeckParams(), 1.0)
+    assert abs(found[2] - 1320.0) < 2.0 and note is None
+
+
+def test_upright_hollow_is_its_own_most_posterior_point():
+    found, _, note = _innermost(_leaning_profile(lean=0.0), F0, NeckParams(), 1.0)
+    assert abs(found[2] - 1320.0) < 2.0 and note is None
+
+
 def test_no_hollow_no_point():
     p = NeckParams()
     assert _innermost(_leaning_profile(depth=0.0), F0, p, 1.0) is None

@@ -66,7 +66,9 @@ def test_bmi_from_volume_matches_the_generated_bodies(results):
     assert [results[n].factors.groups["bmi"] for n in want] == ["thin", "normal", "obese"]
     # the samples hold their arms apart (make_sample_scans.py's A pose): measured
     # gaps are positive and put every body in the "apart" group
-    assert all(r.factors.arm_gap_mm > 5.0 and r.factors.groups["arms"] == "apart" for r in results.values())
+    for r in results.values():
+        assert r.factors.arm_gap_mm is not None and r.factors.arm_gap_mm > 5.0
+        assert r.factors.groups["arms"] == "apart"
 
 
 def test_frames_and_units_carry_through(average_path, results):
@@ -117,6 +119,11 @@ def test_custom_profile_and_parameters(tmp_path, results):
     bad = tmp_path / "bad.toml"
     bad.write_text('[[correction]]\nfactor = "height"\ngroup = "x"\nlandmarks = ["bust_left"]\noffset_mm=[0,0,1]\n')
     with pytest.raises(ParameterError):
+        load_profile(str(bad))
+    # a group the factor does not have (the algorithm says "close", not "touching")
+    bad.write_text('[[correction]]\nfactor = "arms"\ngroup = "touching"\nlandmarks = ["shoulder_left"]\n'
+                   'offset_mm=[0,0,-3]\n')
+    with pytest.raises(ParameterError, match="close, apart"):
         load_profile(str(bad))
     with pytest.raises(ParameterError):
         LandmarkParams().with_overrides({"bust.no_such": 1})
