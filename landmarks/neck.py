@@ -14,8 +14,13 @@
 6. The neck line: the back half of the step-3 section joined to the front half
    of the section through the front neck and temporary side neck points.  The
    side neck points are found on the surface curve of the half they lie on;
-   the neck line returned is one periodic B-spline fitted in the best-fit
-   plane of both halves (a planar approximation, within a few mm).
+   the neck line returned is a planar section of the scan: by the best-fit
+   plane of the front, back and temporary side points, else by the plane
+   through front and back neck holding the left-right direction, else by the
+   halves' best-fit plane, the first that is a closed loop around the neck of
+   a plausible girth (``neck_line_girth_range``); none otherwise.  It lies on
+   the surface, and near but not through the four points where the halves
+   are far from one plane.
 
 Choices the study leaves open, made here: the step-3 sections are horizontal
 (on the body's 2 mm stack); the "back point" and the front point of the
@@ -263,15 +268,24 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
         fsec = body.section(fplane, front[2] - p.neck_line_region_mm, back[2] + p.neck_line_region_mm).torso
         y_cut = 0.5 * (side_l0[1] + side_r0[1])
         front_pts = fplane.to_world(fsec.points) if fsec is not None else np.zeros((0, 3))
-        front_pts = front_pts[front_pts[:, 1] < y_cut]
+        # the front half runs from the temporary side points to the front neck:
+        # where the tilted plane runs on over the shoulders it is no neck
+        half_width = max(abs(side_l0[0] - cen[0]), abs(side_r0[0] - cen[0])) + p.neck_line_side_margin_mm
+        front_pts = front_pts[(front_pts[:, 1] < y_cut) & (np.abs(front_pts[:, 0] - cen[0]) <= half_width)]
         back_pts = low.points3d(np.arange(400) / 400)
         back_pts = back_pts[back_pts[:, 1] >= y_cut]
         allp = np.vstack([front_pts, back_pts])
         pl = _best_plane(allp)
-        loc = pl.to_local(allp)
-        ctr = loc.mean(axis=0)
-        order = np.argsort(np.arctan2(loc[:, 1] - ctr[1], loc[:, 0] - ctr[0]))
-        neck_line = SectionCurve(pl, ClosedCurve.fit(loc[order], body.fit_params), "neck_line")
+        # on the scan: the section by the best-fit plane of the four neck points
+        # (the halves' own best-fit plane is horizontal where the front half
+        # runs off over the shoulders), else by the plane through the front and
+        # back neck points holding the left-right direction, else by the
+        # halves' plane; none where every one runs into the chin or shoulders
+        key = np.vstack([front, back, side_l0, side_r0])
+        n_fb = np.cross(back - front, (1.0, 0.0, 0.0))
+        planes = (_best_plane(key), Plane.make(0.5 * (front + back), n_fb if n_fb[2] >= 0 else -n_fb, (1.0, 0.0, 0.0)), pl)
+        neck_line = next((c for c in (_on_surface(body, q, np.vstack([allp, key]), p, best_g) for q in planes)
+                          if c is not None), None)
         # side neck points on the surface curve of the half that holds mid depth
         y_mid = 0.5 * (front[1] + back[1])
         if y_mid < y_cut and fsec is not None:
@@ -288,6 +302,22 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
         for side in ("left", "right"):
             out[f"side_neck_{side}"] = Landmark.missing(f"side_neck_{side}", f"no neck line ({exc})")
     return NeckResult(out, best, neck_line, best_g, best_a, m)
+
+
+def _on_surface(body: Body, pl: Plane, pts: np.ndarray, p: NeckParams, min_girth: float) -> SectionCurve | None:
+    """The neck line on the scan: the section of the scan by the plane ``pl``
+    near the neck points ``pts``, if it is a closed loop around the neck whose
+    girth is within ``neck_line_girth_range`` of the minimum neck girth (None:
+    it ran into the chin or the shoulders, or across a hole)."""
+    c = np.asarray(pl.origin)
+    reach = p.neck_line_reach_factor * float(np.max(np.linalg.norm(pts[:, :2] - c[:2], axis=1)))
+    sec = body.section(pl, float(pts[:, 2].min()) - p.neck_line_margin_mm,
+                       float(pts[:, 2].max()) + p.neck_line_margin_mm, centre=c, radius=reach).torso
+    if sec is None or sec.bridged:
+        return None
+    cut = SectionCurve(pl, ClosedCurve.fit(sec.points, body.fit_params), "neck_line")
+    lo, hi = p.neck_line_girth_range
+    return cut if lo * min_girth <= cut.girth <= hi * min_girth else None
 
 
 #: The landmarks that the girth deviation (step 3) moves.

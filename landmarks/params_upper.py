@@ -62,6 +62,20 @@ class NeckParams:
             the front and the back of the loop).
         neck_line_region_mm: margin below the front and above the back neck
             point of the part of the scan the front half of the neck line is cut from.
+        neck_line_side_margin_mm: the front half's points that go into the
+            halves' best-fit plane (the neck line's last candidate plane) lie
+            at most this much further from the neck's centre plane than the
+            temporary side points (the tilted plane runs on over the shoulders
+            of thin and heavy bodies).
+        neck_line_margin_mm, neck_line_reach_factor: the neck line (the
+            section of the scan by a plane through the neck points) is cut from
+            the scan this far below and above those points and within this many
+            times their largest distance from the plane's origin of its
+            vertical axis.
+        neck_line_girth_range: ... and kept only if it is a closed loop whose
+            girth is within this range of the minimum neck girth (else the next
+            candidate plane; no neck line where none is: on the 50 test scans
+            46 have one, at 1.14-1.45 times the minimum girth).
         front_recess: "hull": the deepest point inside the profile's convex
             hull; "local_max": the most posterior local maximum of y (the
             literal "innermost point"), the hull where there is none.
@@ -93,6 +107,10 @@ class NeckParams:
     profile_region_mm: tuple[float, float] = (250.0, 150.0)
     profile_bin_mm: float = 2.0
     neck_line_region_mm: float = 150.0
+    neck_line_side_margin_mm: float = 20.0
+    neck_line_margin_mm: float = 30.0
+    neck_line_reach_factor: float = 1.6
+    neck_line_girth_range: tuple[float, float] = (1.0, 1.6)
     front_recess: str = "hull"
     region_radius_factor: float = 2.0
     tilt_region_margin_mm: float = 10.0
@@ -109,6 +127,10 @@ class NeckParams:
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if self.profile_bin_mm <= 0:
             raise ParameterError("neck.profile_bin_mm must be positive")
+        lo, hi = self.neck_line_girth_range
+        if not 0 < lo < hi or self.neck_line_reach_factor <= 0 or self.neck_line_margin_mm < 0:
+            raise ParameterError("neck.neck_line_girth_range must be (low, high) with 0 < low < high, "
+                                 "neck_line_reach_factor positive and neck_line_margin_mm 0 or more")
         if self.front_max_rise_mm < 0 or self.front_posterior_recess_mm < 0:
             raise ParameterError("neck.front_max_rise_mm and neck.front_posterior_recess_mm must be 0 or more")
         _check_span("neck.front_window_mm", self.front_window_mm, self.profile_region_mm[0], "profile_region_mm[0]")
