@@ -94,6 +94,32 @@ def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray]
     return float(d[k]), 0.5 * (arm.points[k] + torso.points[j[k]])
 
 
+#: A span of a loop longer than this many times its median point spacing is a
+#: straight bridge across a scan hole.
+_BRIDGE_SPACINGS = 5.0
+
+
+def _hole_above(body: Body, ax: np.ndarray, sgn: float, span_mm: float) -> bool:
+    """Whether a torso loop of the stack sections within ``span_mm`` of the
+    temporary axilla's height crossed a hole in the scan on this side (a
+    bridging span with its middle on the side of ``sgn``): where a hole takes
+    the armpit, the arm is merged with the torso across it, or its own loop
+    ends early, and the highest section holding it apart is no longer just
+    below the armpit."""
+    zs = body.heights
+    for i in np.flatnonzero(np.abs(zs - ax[2]) <= span_mm):
+        t = body.stack[i].torso
+        if t is None or not t.bridged:
+            continue
+        pts = t.points
+        seg = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
+        mid = 0.5 * (np.roll(pts, -1, axis=0) + pts)
+        long = seg > _BRIDGE_SPACINGS * np.median(seg)
+        if np.any(sgn * mid[long, 0] > 0):
+            return True
+    return False
+
+
 def arm_gap(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
     """Median gap (mm) between the arm and the torso in the stack sections
     ``arm_gap_span_mm`` below the temporary axilla: 0 where the arm is no loop
@@ -316,6 +342,9 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         note = ("the arm never separates from the torso: armpit from the coronal outline",)
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
+    if not note and _hole_above(body, ax0, sgn, p.axilla_hole_check_mm):
+        note = ("the armpit lies in a scanner hole (torso sections at the temporary axilla's height bridge one "
+                "on this side): the temporary axilla, and the axilla and shoulder found from it, may be off",)
     angle = arm_abduction(body, ax0, side, p)
     gap = arm_gap(body, ax0, side, p)
     shift = shoulder_shift(angle, p)

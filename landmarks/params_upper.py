@@ -221,6 +221,10 @@ class ArmscyeParams:
             shoulder reference lies 57.4 - 0.68 x angle mm lateral of the
             temporary axilla (SD 2.1 mm about that line, 4.9 mm about a fixed
             40 mm): set on those bodies, so their accuracy figures are in-sample.
+        axilla_hole_check_mm: a torso loop bridged on this side (a scanner
+            hole) in the stack sections within this height of the temporary
+            axilla warns that the armpit lies in a hole (the temporary axilla,
+            and so the axilla, may then be off: 15 mm low on a holed test scan).
         arm_gap_span_mm: (from, to) depth below the temporary axilla of the
             stack sections whose arm-to-torso gaps give the body's arm gap
             (a shape factor, :attr:`landmarks.ShapeFactors.arm_gap_mm`).
@@ -255,6 +259,7 @@ class ArmscyeParams:
     shoulder_reference_abduction_deg: float = 25.0
     shoulder_abduction_limits_deg: tuple[float, float] = (0.0, 45.0)
     shoulder_adduction_shift_mm_per_deg: float = 0.68
+    axilla_hole_check_mm: float = 10.0
     arm_gap_span_mm: tuple[float, float] = (20.0, 80.0)
 
     def __post_init__(self) -> None:

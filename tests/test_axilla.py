@@ -42,3 +42,26 @@ def test_clean_armscye_gives_its_bottom():
     p = ArmscyeParams()
     found = _lowest_near(arm, ax0, 1.0, p.axilla_medial_mm, p.axilla_below_temporary_mm)
     assert abs(found[2] - Z0) < 1.0 and abs(found[1]) < 5.0
+
+
+def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path):
+    import json
+
+    import trimesh
+
+    from landmarks import find_landmarks
+    from surfacing import prepare_scan
+
+    ref = json.loads((average_path.parent / "reference_landmarks.json").read_text())
+    ax = np.array(ref["samples"][average_path.name]["landmarks"]["axilla_left"]["position_mm"])
+    mesh = trimesh.load(average_path, process=False)
+    # a scanner cannot see under the arm: cut the faces within 30 mm of the left armpit
+    keep = np.linalg.norm(mesh.triangles_center - ax, axis=1) > 30.0
+    holed = trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False)
+    path = tmp_path / "holed.ply"
+    holed.export(path)
+    r = find_landmarks(prepare_scan(path))
+    assert any("scanner hole" in w for w in r.landmarks["axilla_left"].warnings)
+    assert not any("scanner hole" in w for w in r.landmarks["axilla_right"].warnings)
+    clean = find_landmarks(prepare_scan(average_path))
+    assert not any("scanner hole" in w for s in ("left", "right") for w in clean.landmarks[f"axilla_{s}"].warnings)
