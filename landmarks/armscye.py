@@ -99,10 +99,10 @@ def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray]
 _BRIDGE_SPACINGS = 5.0
 
 
-def _hole_above(body: Body, ax: np.ndarray, sgn: float, span_mm: float) -> bool:
+def _hole_above(body: Body, ax: np.ndarray, span_mm: float, reach_mm: float) -> bool:
     """Whether a torso loop of the stack sections within ``span_mm`` of the
-    temporary axilla's height crossed a hole in the scan on this side (a
-    bridging span with its middle on the side of ``sgn``): where a hole takes
+    temporary axilla's height crossed a hole in the scan next to it (a
+    bridging span with its middle within ``reach_mm`` of it): where a hole takes
     the armpit, the arm is merged with the torso across it, or its own loop
     ends early, and the highest section holding it apart is no longer just
     below the armpit."""
@@ -115,7 +115,7 @@ def _hole_above(body: Body, ax: np.ndarray, sgn: float, span_mm: float) -> bool:
         seg = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
         mid = 0.5 * (np.roll(pts, -1, axis=0) + pts)
         long = seg > _BRIDGE_SPACINGS * np.median(seg)
-        if np.any(sgn * mid[long, 0] > 0):
+        if np.any(np.linalg.norm(mid[long] - np.asarray(ax[:2]), axis=1) <= reach_mm):
             return True
     return False
 
@@ -342,7 +342,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         note = ("the arm never separates from the torso: armpit from the coronal outline",)
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
-    if not note and _hole_above(body, ax0, sgn, p.axilla_hole_check_mm):
+    if not note and _hole_above(body, ax0, p.axilla_hole_check_mm, p.axilla_hole_reach_mm):
         note = ("the armpit lies in a scanner hole (torso sections at the temporary axilla's height bridge one "
                 "on this side): the temporary axilla, and the axilla and shoulder found from it, may be off",)
     angle = arm_abduction(body, ax0, side, p)

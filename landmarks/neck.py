@@ -311,11 +311,17 @@ def _on_surface(body: Body, pl: Plane, pts: np.ndarray, p: NeckParams, min_girth
     it ran into the chin or the shoulders, or across a hole)."""
     c = np.asarray(pl.origin)
     reach = p.neck_line_reach_factor * float(np.max(np.linalg.norm(pts[:, :2] - c[:2], axis=1)))
-    sec = body.section(pl, float(pts[:, 2].min()) - p.neck_line_margin_mm,
-                       float(pts[:, 2].max()) + p.neck_line_margin_mm, centre=c, radius=reach).torso
-    if sec is None or sec.bridged:
+    # the slab holds the whole plane within the cylinder (it rises reach x
+    # tan(tilt) across it), so the cylinder alone clips the section
+    n = np.asarray(pl.normal)
+    rise = reach * float(np.hypot(n[0], n[1])) / max(abs(float(n[2])), 1e-6) + p.neck_line_margin_mm
+    try:
+        sec = body.section(pl, float(c[2]) - rise, float(c[2]) + rise, centre=c, radius=reach).torso
+        if sec is None or sec.bridged:
+            return None
+        cut = SectionCurve(pl, ClosedCurve.fit(sec.points, body.fit_params), "neck_line")
+    except (ValueError, np.linalg.LinAlgError):  # a degenerate candidate: try the next
         return None
-    cut = SectionCurve(pl, ClosedCurve.fit(sec.points, body.fit_params), "neck_line")
     lo, hi = p.neck_line_girth_range
     return cut if lo * min_girth <= cut.girth <= hi * min_girth else None
 

@@ -69,9 +69,9 @@ class NeckParams:
             of thin and heavy bodies).
         neck_line_margin_mm, neck_line_reach_factor: the neck line (the
             section of the scan by a plane through the neck points) is cut from
-            the scan this far below and above those points and within this many
-            times their largest distance from the plane's origin of its
-            vertical axis.
+            the scan within this many times their largest distance from the
+            plane's origin of its vertical axis, and in a slab holding the
+            plane across that cylinder plus this margin.
         neck_line_girth_range: ... and kept only if it is a closed loop whose
             girth is within this range of the minimum neck girth (else the next
             candidate plane; no neck line where none is: on the 50 test scans
@@ -127,10 +127,12 @@ class NeckParams:
             raise ParameterError("neck.deviation_reference must be 'tilted' or 'horizontal'")
         if self.profile_bin_mm <= 0:
             raise ParameterError("neck.profile_bin_mm must be positive")
-        lo, hi = self.neck_line_girth_range
-        if not 0 < lo < hi or self.neck_line_reach_factor <= 0 or self.neck_line_margin_mm < 0:
+        rng = tuple(self.neck_line_girth_range)
+        if not (len(rng) == 2 and 0 < rng[0] < rng[1] and self.neck_line_reach_factor > 0
+                and self.neck_line_margin_mm >= 0 and self.neck_line_side_margin_mm >= 0):
             raise ParameterError("neck.neck_line_girth_range must be (low, high) with 0 < low < high, "
-                                 "neck_line_reach_factor positive and neck_line_margin_mm 0 or more")
+                                 "neck_line_reach_factor positive, neck_line_margin_mm and "
+                                 "neck_line_side_margin_mm 0 or more")
         if self.front_max_rise_mm < 0 or self.front_posterior_recess_mm < 0:
             raise ParameterError("neck.front_max_rise_mm and neck.front_posterior_recess_mm must be 0 or more")
         _check_span("neck.front_window_mm", self.front_window_mm, self.profile_region_mm[0], "profile_region_mm[0]")
@@ -221,10 +223,13 @@ class ArmscyeParams:
             shoulder reference lies 57.4 - 0.68 x angle mm lateral of the
             temporary axilla (SD 2.1 mm about that line, 4.9 mm about a fixed
             40 mm): set on those bodies, so their accuracy figures are in-sample.
-        axilla_hole_check_mm: a torso loop bridged on this side (a scanner
-            hole) in the stack sections within this height of the temporary
-            axilla warns that the armpit lies in a hole (the temporary axilla,
-            and so the axilla, may then be off: 15 mm low on a holed test scan).
+        axilla_hole_check_mm, axilla_hole_reach_mm: a torso loop bridged
+            across a scanner hole within ``axilla_hole_reach_mm`` (horizontally)
+            of the temporary axilla, in the stack sections within
+            ``axilla_hole_check_mm`` of its height, warns that the armpit lies in
+            a hole (the temporary axilla, and so the axilla, may then be off:
+            15 mm low on a holed test scan).  Meshes only: the loops of a point
+            cloud are never flagged as bridged.
         arm_gap_span_mm: (from, to) depth below the temporary axilla of the
             stack sections whose arm-to-torso gaps give the body's arm gap
             (a shape factor, :attr:`landmarks.ShapeFactors.arm_gap_mm`).
@@ -260,6 +265,7 @@ class ArmscyeParams:
     shoulder_abduction_limits_deg: tuple[float, float] = (0.0, 45.0)
     shoulder_adduction_shift_mm_per_deg: float = 0.68
     axilla_hole_check_mm: float = 10.0
+    axilla_hole_reach_mm: float = 40.0
     arm_gap_span_mm: tuple[float, float] = (20.0, 80.0)
 
     def __post_init__(self) -> None:
@@ -276,6 +282,8 @@ class ArmscyeParams:
             raise ParameterError("armscye.fold_back_line_min_sections must be at least 2")
         _check_span("armscye.shoulder_abduction_span_mm", self.shoulder_abduction_span_mm)
         _check_span("armscye.arm_gap_span_mm", self.arm_gap_span_mm)
+        if not (self.axilla_hole_check_mm >= 0 and self.axilla_hole_reach_mm > 0):
+            raise ParameterError("armscye.axilla_hole_check_mm must be 0 or more and axilla_hole_reach_mm positive")
         if not 0 <= self.axilla_below_temporary_mm < self.armscye_below_mm:
             raise ParameterError("armscye.axilla_below_temporary_mm must be 0 or more and less than armscye_below_mm")
         lo, hi = self.shoulder_abduction_limits_deg

@@ -63,5 +63,11 @@ def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path):
     r = find_landmarks(prepare_scan(path))
     assert any("scanner hole" in w for w in r.landmarks["axilla_left"].warnings)
     assert not any("scanner hole" in w for w in r.landmarks["axilla_right"].warnings)
+    # a hole of the same size on the back at armpit height is no armpit hole
+    back = ax + np.array([-80.0, 90.0, 0.0])
+    keep = np.linalg.norm(mesh.triangles_center - back, axis=1) > 30.0
+    trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False).export(tmp_path / "back.ply")
+    rb = find_landmarks(prepare_scan(tmp_path / "back.ply"))
+    assert not any("scanner hole" in w for s in ("left", "right") for w in rb.landmarks[f"axilla_{s}"].warnings)
     clean = find_landmarks(prepare_scan(average_path))
     assert not any("scanner hole" in w for s in ("left", "right") for w in clean.landmarks[f"axilla_{s}"].warnings)

@@ -29,12 +29,16 @@ def test_neck_line_lies_on_the_scan_around_the_neck(lines):
         assert d.max() < 1.5, name
         ratio = c.girth / r.curves["neck_min_girth"].girth
         assert 1.0 < ratio < 1.6, (name, ratio)
-        # around the neck, between the front and back neck heights
+        # near the neck points it is cut through (a plane cannot hold all four:
+        # the side necks lie 1-12 mm off it, the front and back 6-32 mm) and
+        # no wider than the neck
         lm = r.landmarks
-        assert pts[:, 2].min() < lm["back_neck"].position[2] + 30.0
-        assert np.abs(pts[:, 0]).max() < 2.0 * abs(lm["side_neck_left"].position[0])
-        m = r.to_dict()
-        assert m["landmarks"]  # the result still serializes
+        near = {k: float(np.min(np.linalg.norm(pts - np.asarray(lm[k].position), axis=1)))
+                for k in ("side_neck_left", "side_neck_right", "front_neck", "back_neck")}
+        assert near["side_neck_left"] < 15.0 and near["side_neck_right"] < 15.0, (name, near)
+        assert near["front_neck"] < 35.0 and near["back_neck"] < 35.0, (name, near)
+        assert np.abs(pts[:, 0]).max() < 1.5 * abs(lm["side_neck_left"].position[0]), name
+        assert pts[:, 2].max() < lm["back_neck"].position[2] + 40.0, name
 
 
 def test_no_plausible_section_gives_no_neck_line(lines):
