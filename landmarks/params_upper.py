@@ -75,7 +75,7 @@ class NeckParams:
         neck_line_girth_range: ... and kept only if it is a closed loop whose
             girth is within this range of the minimum neck girth (else the next
             candidate plane; no neck line where none is: on the 50 test scans
-            46 have one, at 1.14-1.45 times the minimum girth).
+            47 have one, at 1.14-1.48 times the minimum girth).
         front_recess: "hull": the deepest point inside the profile's convex
             hull; "local_max": the most posterior local maximum of y (the
             literal "innermost point"), the hull where there is none.
