@@ -78,44 +78,46 @@ def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | No
     return best
 
 
+def _arm_loop(sec, side: str, p: ArmscyeParams):
+    """The arm's own loop in a stack section: the largest loop labelled as
+    that arm (smaller than ``min_arm_area_mm2``: fingers, noise), or None."""
+    arms = [lp for lp in sec.loops if lp.label == f"arm_{side}" and lp.area > p.min_arm_area_mm2]
+    return max(arms, key=lambda lp: lp.area) if arms else None
+
+
 def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray] | None:
     """The gap (mm) between the arm's own loop and the torso loop of a stack
     section, and the point halfway across it (None: no arm loop of its own)."""
     from scipy.spatial import cKDTree
 
-    torso = sec.torso
-    arms = [lp for lp in sec.loops if lp.label == f"arm_{side}" and lp.area > p.min_arm_area_mm2]
-    if torso is None or not arms:
+    torso, arm = sec.torso, _arm_loop(sec, side, p)
+    if torso is None or arm is None:
         return None
-    arm = max(arms, key=lambda lp: lp.area)
     # closest pair of points between the arm and the torso loops
     d, j = cKDTree(torso.points).query(arm.points)
     k = int(np.argmin(d))
     return float(d[k]), 0.5 * (arm.points[k] + torso.points[j[k]])
 
 
-#: A span of a loop longer than this many times its median point spacing is a
-#: straight bridge across a scan hole.
-_BRIDGE_SPACINGS = 5.0
-
-
-def _hole_above(body: Body, ax: np.ndarray, span_mm: float, reach_mm: float) -> bool:
+def _hole_above(body: Body, ax: np.ndarray, p: ArmscyeParams) -> bool:
     """Whether a torso loop of the stack sections within ``span_mm`` of the
-    temporary axilla's height crossed a hole in the scan next to it (a
-    bridging span with its middle within ``reach_mm`` of it): where a hole takes
+    temporary axilla's height (``axilla_hole_check_mm``) crossed a hole in the
+    scan next to it (a bridging span, longer than ``axilla_hole_bridge_spacings``
+    median point spacings, with its middle within ``axilla_hole_reach_mm`` of
+    it): where a hole takes
     the armpit, the arm is merged with the torso across it, or its own loop
     ends early, and the highest section holding it apart is no longer just
     below the armpit."""
     zs = body.heights
-    for i in np.flatnonzero(np.abs(zs - ax[2]) <= span_mm):
+    for i in np.flatnonzero(np.abs(zs - ax[2]) <= p.axilla_hole_check_mm):
         t = body.stack[i].torso
         if t is None or not t.bridged:
             continue
         pts = t.points
         seg = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
         mid = 0.5 * (np.roll(pts, -1, axis=0) + pts)
-        long = seg > _BRIDGE_SPACINGS * np.median(seg)
-        if np.any(np.linalg.norm(mid[long] - np.asarray(ax[:2]), axis=1) <= reach_mm):
+        long = seg > p.axilla_hole_bridge_spacings * np.median(seg)
+        if np.any(np.linalg.norm(mid[long] - np.asarray(ax[:2]), axis=1) <= p.axilla_hole_reach_mm):
             return True
     return False
 
@@ -183,11 +185,10 @@ def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> fl
     stack sections ``shoulder_abduction_span_mm`` below the temporary axilla
     (None where fewer than ``shoulder_abduction_min_sections`` hold the arm apart)."""
     sgn = 1.0 if side == "left" else -1.0
-    label = f"arm_{side}"
 
     def arm_x(sec) -> float | None:
-        arms = [lp for lp in sec.loops if lp.label == label and lp.area > p.min_arm_area_mm2]
-        return max(arms, key=lambda lp: lp.area).centroid[0] if arms else None
+        arm = _arm_loop(sec, side, p)
+        return None if arm is None else arm.centroid[0]
 
     # dx/dz: an arm held out runs outward going down
     slope = _slope_below(body, ax[2], p.shoulder_abduction_span_mm, arm_x, p.shoulder_abduction_min_sections)
@@ -342,7 +343,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
         note = ("the arm never separates from the torso: armpit from the coronal outline",)
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
-    if not note and _hole_above(body, ax0, p.axilla_hole_check_mm, p.axilla_hole_reach_mm):
+    if not note and _hole_above(body, ax0, p):
         note = ("the armpit lies in a scanner hole (torso sections at the temporary axilla's height bridge one "
                 "on this side): the temporary axilla, and the axilla and shoulder found from it, may be off",)
     angle = arm_abduction(body, ax0, side, p)

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from surfacing import ClosedCurve, Plane, SectionCurve
+from surfacing import Plane, SectionCurve
 
 from .body import Body, extreme, flat_range, hull_edges, midline_points, run_order, side_points
 from .params import ConfidenceParams, NeckParams
@@ -319,7 +319,7 @@ def _on_surface(body: Body, pl: Plane, pts: np.ndarray, p: NeckParams, min_girth
         sec = body.section(pl, float(c[2]) - rise, float(c[2]) + rise, centre=c, radius=reach).torso
         if sec is None or sec.bridged:
             return None
-        cut = SectionCurve(pl, ClosedCurve.fit(sec.points, body.fit_params), "neck_line")
+        cut = body.fit_loop(pl, sec.points, "neck_line")
     except (ValueError, np.linalg.LinAlgError):  # a degenerate candidate: try the next
         return None
     lo, hi = p.neck_line_girth_range

@@ -230,6 +230,9 @@ class ArmscyeParams:
             a hole (the temporary axilla, and so the axilla, may then be off:
             15 mm low on a holed test scan).  Meshes only: the loops of a point
             cloud are never flagged as bridged.
+        axilla_hole_bridge_spacings: a span of a bridged loop longer than this
+            many times its median point spacing is a straight bridge across
+            the hole (plain mesh edges reach about 4.5 spacings on the samples).
         arm_gap_span_mm: (from, to) depth below the temporary axilla of the
             stack sections whose arm-to-torso gaps give the body's arm gap
             (a shape factor, :attr:`landmarks.ShapeFactors.arm_gap_mm`).
@@ -266,6 +269,7 @@ class ArmscyeParams:
     shoulder_adduction_shift_mm_per_deg: float = 0.68
     axilla_hole_check_mm: float = 10.0
     axilla_hole_reach_mm: float = 40.0
+    axilla_hole_bridge_spacings: float = 5.0
     arm_gap_span_mm: tuple[float, float] = (20.0, 80.0)
 
     def __post_init__(self) -> None:
@@ -282,8 +286,10 @@ class ArmscyeParams:
             raise ParameterError("armscye.fold_back_line_min_sections must be at least 2")
         _check_span("armscye.shoulder_abduction_span_mm", self.shoulder_abduction_span_mm)
         _check_span("armscye.arm_gap_span_mm", self.arm_gap_span_mm)
-        if not (self.axilla_hole_check_mm >= 0 and self.axilla_hole_reach_mm > 0):
-            raise ParameterError("armscye.axilla_hole_check_mm must be 0 or more and axilla_hole_reach_mm positive")
+        if not (self.axilla_hole_check_mm >= 0 and self.axilla_hole_reach_mm > 0
+                and self.axilla_hole_bridge_spacings > 1):
+            raise ParameterError("armscye.axilla_hole_check_mm must be 0 or more, axilla_hole_reach_mm positive "
+                                 "and axilla_hole_bridge_spacings above 1")
         if not 0 <= self.axilla_below_temporary_mm < self.armscye_below_mm:
             raise ParameterError("armscye.axilla_below_temporary_mm must be 0 or more and less than armscye_below_mm")
         lo, hi = self.shoulder_abduction_limits_deg

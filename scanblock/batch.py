@@ -169,8 +169,8 @@ def _row(name: str, source: str, status: str, meas: dict | None, ids: list[str])
     row = {"name": name, "source": source, "status": status}
     if meas is not None:
         sh, g = meas.get("shape", {}), meas.get("groups", {})
-        row.update({"stature_mm": meas.get("stature_mm"), **{k: sh.get(k) for k in SHAPE_COLUMNS[1:7]},
-                    **{f"group_{k}": g.get(k) for k in ("bmi", "neck", "shoulder", "upper_body", "arms")}})
+        row.update({"stature_mm": meas.get("stature_mm")})
+        row.update({k: (g.get(k[6:]) if k.startswith("group_") else sh.get(k)) for k in SHAPE_COLUMNS[1:]})
         row.update({k: meas["measurements"].get(k, {}).get("value") for k in ids})
     return row
 

@@ -145,9 +145,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="keep an offset only where the paired t-test p is below this (default %(default)g)")
     p.add_argument("--min-group", type=int, default=3,
                    help="bodies a group needs for an offset of its own (default %(default)d)")
-    p.add_argument("--groupings", default="all,bmi,neck,shoulder,upper_body",
-                   help="comma-separated groupings the offsets may follow; add 'arms' (arms close to / apart "
-                        "from the body, not a study factor) for scans whose arm posture varies (default %(default)s)")
+    p.add_argument("--groupings",
+                   help="comma-separated groupings the offsets may follow (default: the study's factors, "
+                        "all,bmi,neck,shoulder,upper_body); add 'arms' (arms close to / apart from the body, "
+                        "not a study factor) for scans whose arm posture varies")
 
     p = sub.add_parser("validate", help="compare measurements with reference data (study Tables 5-10, ISO 20685-1)",
                        description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
@@ -326,7 +327,8 @@ def _cmd_calibrate(args) -> int:
 
     md = run_calibrate(args.inputs, args.reference, args.out, args.id_column, args.units, args.name,
                        CalibrationParams(min_group_n=args.min_group, max_p=args.max_p,
-                                         groupings=tuple(g.strip() for g in args.groupings.split(",") if g.strip())))
+                                         **({} if args.groupings is None else
+                                            {"groupings": tuple(g.strip() for g in args.groupings.split(",") if g.strip())})))
     print(md, end="")
     print(f"wrote {args.out}")
     return 0
