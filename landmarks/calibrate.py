@@ -16,8 +16,10 @@ point, :func:`landmarks.neck.deviation_sweep`), the value that predicts
 held-out bodies best is chosen first and written as a parameter rule, as the
 study changed 9 % to 11 % for its thin group; the offsets are then fitted to
 the heights found with it.  Unlike an offset, a parameter moves the points
-that depend on it too (the side neck points lie on the neck line through the
-back neck point's section).
+that depend on it too: both side neck points lie on one neck line, so they
+take one value.  The back neck point gets a value of its own unless
+``CalibrationParams.tune_together`` keeps the study's coupling (the side neck
+points on the neck line through the back neck point's section).
 """
 
 from __future__ import annotations
@@ -68,6 +70,16 @@ class CalibrationParams:
             touching bodies' shoulder from +3.3 to +1.3 mm but cost the
             shoulder-slope groups more than that (cells meeting the target 260
             -> 256 of 308).
+        tune_together: one value of a tunable parameter for every point it
+            moves, as the study's thin-group 11 % moved the back and side neck
+            points together (the side neck points then lie on the neck line
+            through the back neck point's section).  Default: one value per
+            point set of :data:`TUNABLE` (the back neck; the two side neck
+            points), each chosen on its own held-out error.  On the 50 test
+            scans, calibrated without the body under test, the back neck took
+            17 % instead of the joint 25 % and its SD fell from 2.9 to 2.4 mm
+            (heavy group 5.1 -> 3.9, neck forward 8.5 -> 4.1); the side neck
+            points kept 25 %.
     """
 
     min_group_n: int = 3
@@ -77,6 +89,7 @@ class CalibrationParams:
     parameter_min_gain: float = 0.1
     second_grouping_min_gain: float = 0.25
     groupings: tuple[str, ...] = GROUPINGS
+    tune_together: bool = False
 
     def __post_init__(self) -> None:
         if not self.groupings or any(g not in FACTORS for g in self.groupings):
@@ -115,10 +128,18 @@ class Sample:
     variants: dict = field(default_factory=dict)
 
 
-#: Method parameters calibration may tune, and the landmarks each one moves.
-TUNABLE: dict[str, tuple[str, ...]] = {
-    "neck.girth_deviation": DEVIATION_LANDMARKS,
+#: Method parameters calibration may tune, and the sets of landmarks each one
+#: moves.  Each set gets a value of its own (a set's points move together: both
+#: side neck points stay on one neck line), unless
+#: ``CalibrationParams.tune_together`` asks for one value for all of them.
+TUNABLE: dict[str, tuple[tuple[str, ...], ...]] = {
+    "neck.girth_deviation": (("back_neck",), ("side_neck_left", "side_neck_right")),
 }
+
+
+def tunable_points(par: str) -> tuple[str, ...]:
+    """Every landmark the tunable parameter ``par`` moves."""
+    return tuple(k for s in TUNABLE[par] for k in s)
 
 
 def scan_variants(result, params: CalibrationParams = CalibrationParams()) -> dict:
@@ -179,8 +200,9 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         name, description: of the profile.
 
     Returns:
-        The profile: first a parameter rule for each :data:`TUNABLE` parameter
-        whose recorded value predicts held-out bodies best (where it does by
+        The profile: first a parameter rule for each point set of a
+        :data:`TUNABLE` parameter (one for all its points with
+        ``params.tune_together``) whose recorded value predicts held-out bodies best (where it does by
         ``params.parameter_min_gain``), then per landmark the offsets of the
         grouping that predicts held-out bodies best (no rule where no offset
         is significant).
@@ -188,11 +210,14 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
     ids = landmarks or sorted({k for s in samples for k in s.measured if k in s.reference})
     rules: list[CorrectionRule] = []
     heights = [dict(s.measured) for s in samples]
-    for par, dependent in TUNABLE.items():
-        # chosen on the points with references, applied to every point it moves
-        # (both side neck points stay on one neck line)
-        chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params)
-        if chosen is not None:
+    for par in TUNABLE:
+        sets = (tunable_points(par),) if params.tune_together else TUNABLE[par]
+        for dependent in sets:
+            # chosen on the set's points with references, applied to every
+            # point of the set (both side neck points stay on one neck line)
+            chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params)
+            if chosen is None:
+                continue
             rules.append(CorrectionRule("all", "all", dependent, None, par, chosen))
             for h, s in zip(heights, samples):
                 for k in dependent:  # as the pipeline: only points found both ways move

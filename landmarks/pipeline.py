@@ -14,7 +14,7 @@ from .back import find_back
 from .body import Body
 from .bust import find_bust
 from .corrections import Profile, active_rules, apply_offsets, load_profile
-from .neck import find_neck
+from .neck import NeckResult, find_neck
 from .params import LandmarkParams
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
 from .shape import shape_factors
@@ -141,14 +141,25 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     t["shape"] = time.perf_counter()
     rules = active_rules(prof, factors)
     done: list[Correction] = []
+    reruns: dict[tuple[str, float], NeckResult | None] = {}
     for r in rules:
         if r.parameter is None:
             continue
-        p2 = params.with_overrides({r.parameter: r.value})
-        # steps 1-2 do not depend on the girth deviation: reuse them when only it changes
-        same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
-        again = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol, neck.minimum if same else None)
-                 .landmarks if r.parameter.startswith("neck.") else {})
+        if (r.parameter, r.value) not in reruns:  # two point sets may share a value
+            p2 = params.with_overrides({r.parameter: r.value})
+            # steps 1-2 do not depend on the girth deviation: reuse them when only it changes
+            same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
+            reruns[(r.parameter, r.value)] = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol,
+                                                        neck.minimum if same else None)
+                                              if r.parameter.startswith("neck.") else None)
+        rerun = reruns[(r.parameter, r.value)]
+        again = rerun.landmarks if rerun is not None else {}
+        if rerun is not None and {"side_neck_left", "side_neck_right"} & set(r.landmarks):
+            # the neck line is the one the corrected side neck points lie near
+            if rerun.neck_line is not None:
+                curves["neck_line"] = rerun.neck_line
+            else:
+                curves.pop("neck_line", None)
         for k in r.landmarks:
             if k in again and again[k].found and lm[k].found:
                 new, old = np.asarray(again[k].position), np.asarray(lm[k].position)

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
-                                 scan_variants)
+from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
+                                 scan_variants, tunable_points)
 from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
 from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
@@ -134,10 +134,10 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     write_text(out, profile_to_toml(prof))
     par = [r for r in prof.rules if r.parameter is not None]
     if par:
-        tuned = "; ".join(f"{r.parameter} = {r.value:g}" for r in par)
+        tuned = "; ".join(f"{r.parameter} = {r.value:g} ({', '.join(r.landmarks)})" for r in par)
     elif not all(s.variants for s in samples):
         tuned = "none (the girth deviation is tuned only when every input is a scan)"
-    elif not set(TUNABLE["neck.girth_deviation"]) & set(cols):
+    elif not set(tunable_points("neck.girth_deviation")) & set(cols):
         tuned = "none (the reference has no back or side neck heights to tune the girth deviation on)"
     else:
         from landmarks import NeckParams

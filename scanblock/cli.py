@@ -149,6 +149,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="comma-separated groupings the offsets may follow (default: the study's factors, "
                         "all,bmi,neck,shoulder,upper_body); add 'arms' (arms close to / apart from the body, "
                         "not a study factor) for scans whose arm posture varies")
+    p.add_argument("--tune-together", action="store_true",
+                   help="one girth deviation for the back and side neck points, as the study's thin-group 11 %% "
+                        "(default: one for the back neck point, one for the two side neck points)")
 
     p = sub.add_parser("validate", help="compare measurements with reference data (study Tables 5-10, ISO 20685-1)",
                        description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
@@ -326,7 +329,7 @@ def _cmd_calibrate(args) -> int:
     from .calibration import run_calibrate
 
     md = run_calibrate(args.inputs, args.reference, args.out, args.id_column, args.units, args.name,
-                       CalibrationParams(min_group_n=args.min_group, max_p=args.max_p,
+                       CalibrationParams(min_group_n=args.min_group, max_p=args.max_p, tune_together=args.tune_together,
                                          **({} if args.groupings is None else
                                             {"groupings": tuple(g.strip() for g in args.groupings.split(",") if g.strip())})))
     print(md, end="")

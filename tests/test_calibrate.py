@@ -131,8 +131,9 @@ def test_the_girth_deviation_that_predicts_best_is_chosen_and_applied():
     samples = _variant_samples()
     prof = calibrate(samples)
     par = [r for r in prof.rules if r.parameter is not None]
-    assert len(par) == 1 and par[0].parameter == "neck.girth_deviation" and par[0].value == 0.17
-    assert set(par[0].landmarks) == {"back_neck", "side_neck_left", "side_neck_right"}
+    # one rule per point set: the back neck, and both side neck points together
+    assert [(r.parameter, r.value) for r in par] == [("neck.girth_deviation", 0.17)] * 2
+    assert [set(r.landmarks) for r in par] == [{"back_neck"}, {"side_neck_left", "side_neck_right"}]
     # the offsets are fitted to the heights found with 0.17: the constant 3 mm
     offs = {r.landmarks[0]: r.offset_mm[2] for r in prof.rules if r.offset_mm is not None}
     assert offs["back_neck"] == pytest.approx(-3.0, abs=0.5)
@@ -146,9 +147,14 @@ def test_the_girth_deviation_that_predicts_best_is_chosen_and_applied():
     flat = [Sample(s.name, s.groups, s.measured, s.reference,
                    {"neck.girth_deviation": {v: s.measured for v in (0.09, 0.13)}}) for s in samples]
     assert not [r for r in calibrate(flat).rules if r.parameter is not None]
-    # chosen on the back neck alone, the rule still moves the side neck points with it
+    # chosen on the back neck alone, the rule moves the back neck alone; tuned
+    # together (the study's coupling), it moves the side neck points with it
     only = [r for r in calibrate(samples, ["back_neck"]).rules if r.parameter is not None]
-    assert only[0].value == 0.17 and set(only[0].landmarks) == set(par[0].landmarks)
+    assert len(only) == 1 and only[0].value == 0.17 and only[0].landmarks == ("back_neck",)
+    joint = [r for r in calibrate(samples, ["back_neck"], CalibrationParams(tune_together=True)).rules
+             if r.parameter is not None]
+    assert len(joint) == 1 and joint[0].value == 0.17
+    assert set(joint[0].landmarks) == {"back_neck", "side_neck_left", "side_neck_right"}
     # the rule survives the TOML round trip
     f = profile_to_toml(prof)
     assert 'parameter = "neck.girth_deviation"' in f and "value = 0.17" in f
@@ -196,7 +202,12 @@ def test_cli_calibrates_the_girth_deviation_from_scans(sample_paths, tmp_path):
     out = tmp_path / "scanner.toml"
     r = _run("calibrate", *sample_paths, "--reference", ref, "--out", out)
     assert r.returncode == 0, r.stderr
-    assert "neck.girth_deviation = 0.17" in r.stdout
+    assert "neck.girth_deviation = 0.17 (back_neck)" in r.stdout
+    assert [r.landmarks for r in load_profile(str(out)).rules if r.parameter is not None] == [
+        ("back_neck",), ("side_neck_left", "side_neck_right")]
+    r2 = _run("calibrate", *sample_paths, "--reference", ref, "--out", tmp_path / "joint.toml", "--tune-together")
+    assert r2.returncode == 0, r2.stderr
+    assert [len(r.landmarks) for r in load_profile(str(tmp_path / "joint.toml")).rules if r.parameter is not None] == [3]
     res = find_landmarks(prepare_scan(sample_paths[0]), profile=str(out))
     want = {k: float(v) for k, v in zip(("back_neck", "side_neck_left", "side_neck_right"), rows[0][1:])}
     for k, z in want.items():
@@ -261,7 +272,8 @@ def test_a_missing_point_neither_blocks_nor_forces_the_girth_deviation():
     lossy = _variant_samples()
     v17 = lossy[2].variants["neck.girth_deviation"][0.17]
     del v17["back_neck"]
-    assert all(r.value != 0.17 for r in calibrate(lossy).rules if r.parameter is not None)
+    par = {r.landmarks: r.value for r in calibrate(lossy).rules if r.parameter is not None}
+    assert par.get(("back_neck",)) != 0.17 and par[("side_neck_left", "side_neck_right")] == 0.17
     for bad in ((), (0.09, 0.09), (0.0, 0.1)):
         with pytest.raises(ParameterError):
             CalibrationParams(deviation_grid=bad)
@@ -298,3 +310,48 @@ def test_a_second_grouping_adds_to_the_first():
             assert np.mean(fwd) > 6.0
     with pytest.raises(ParameterError):
         CalibrationParams(second_grouping_min_gain=1.5)
+
+
+def test_back_and_side_neck_points_get_a_girth_deviation_each():
+    """The back neck predicted best by one deviation, the side neck points by
+    another: each set gets its own rule by default, one compromise together."""
+    rng = np.random.default_rng(5)
+    samples = []
+    for i in range(12):
+        ref = {k: 1360.0 + rng.normal(0, 20) for k in ("back_neck", "side_neck_left", "side_neck_right")}
+        var = {}
+        for v in (0.09, 0.13, 0.17, 0.21):
+            good = {"back_neck": 0.13, "side_neck_left": 0.21, "side_neck_right": 0.21}
+            var[v] = {k: ref[k] + rng.normal(0, 0.3 if v == good[k] else 8.0) for k in ref}
+        samples.append(Sample(f"s{i}", {"bmi": "normal"}, dict(var[0.09]), ref, {"neck.girth_deviation": var}))
+    par = {r.landmarks: r.value for r in calibrate(samples).rules if r.parameter is not None}
+    assert par == {("back_neck",): 0.13, ("side_neck_left", "side_neck_right"): 0.21}
+    for s in samples[:3]:
+        z = apply_heights(calibrate(samples), s.groups, s.measured, s.variants)
+        assert all(abs(z[k] - s.reference[k]) < 1.5 for k in s.reference)
+    joint = [r for r in calibrate(samples, params=CalibrationParams(tune_together=True)).rules
+             if r.parameter is not None]
+    assert len(joint) == 1 and joint[0].value in (0.13, 0.21) and len(joint[0].landmarks) == 3
+
+
+def test_a_profile_with_a_deviation_per_point_set_moves_each_set_and_the_neck_line(average_path):
+    from landmarks.corrections import CorrectionRule, Profile
+    from landmarks.neck import deviation_sweep, find_neck
+
+    scan = prepare_scan(average_path)
+    base = find_landmarks(scan)
+    sweep = deviation_sweep(base.body, base.params.neck, (0.17, 0.25))
+    assert abs(sweep[0.17]["back_neck"] - sweep[0.25]["back_neck"]) > 1.0  # the two values differ here
+    prof = Profile("split", "", (
+        CorrectionRule("all", "all", ("back_neck",), parameter="neck.girth_deviation", value=0.17),
+        CorrectionRule("all", "all", ("side_neck_left", "side_neck_right"), parameter="neck.girth_deviation",
+                       value=0.25)))
+    res = find_landmarks(scan, profile=prof)
+    assert res.landmarks["back_neck"].position[2] == pytest.approx(sweep[0.17]["back_neck"], abs=1e-6)
+    for k in ("side_neck_left", "side_neck_right"):
+        assert res.landmarks[k].position[2] == pytest.approx(sweep[0.25][k], abs=1e-6)
+        assert res.landmarks[k].uncorrected[2] == pytest.approx(base.landmarks[k].position[2], abs=1e-6)
+    # the neck line reported is the one of the run that moved the side neck points
+    line = find_neck(base.body, base.params.neck, 0.25).neck_line
+    assert res.curves["neck_line"].girth == pytest.approx(line.girth, abs=1e-6)
+    assert base.curves["neck_line"].girth != pytest.approx(line.girth, abs=1e-3)
