@@ -174,7 +174,7 @@ def cross_validated(rows: list[dict]) -> tuple[list[dict], str]:
             profiles[base[i]] = calibrate([s for s, b in zip(samples, base) if b != base[i]])
             for rule in profiles[base[i]].rules:
                 if rule.parameter is not None:
-                    chosen[f"{rule.parameter} = {rule.value:g}"] += 1
+                    chosen[f"{rule.parameter} = {rule.value:g} for {', '.join(rule.landmarks)}"] += 1
         z = apply_heights(profiles[base[i]], r["alg_groups"], samples[i].measured, samples[i].variants)
         out.append({**r, "alg": {k: np.array([v[0], v[1], z[k]]) for k, v in r["alg"].items()}})
     return out, ", ".join(f"{k} in {n} of {len(profiles)} profiles" for k, n in sorted(chosen.items())) or "none"

@@ -16,8 +16,8 @@ point, :func:`landmarks.neck.deviation_sweep`), the value that predicts
 held-out bodies best is chosen first and written as a parameter rule, as the
 study changed 9 % to 11 % for its thin group; the offsets are then fitted to
 the heights found with it.  Unlike an offset, a parameter moves the points
-that depend on it too: both side neck points lie on one neck line, so they
-take one value.  The back neck point gets a value of its own unless
+that depend on it too: both side neck points are found on one neck line, so
+they take one value.  The back neck point gets a value of its own unless
 ``CalibrationParams.tune_together`` keeps the study's coupling (the side neck
 points on the neck line through the back neck point's section).
 """
@@ -130,7 +130,7 @@ class Sample:
 
 #: Method parameters calibration may tune, and the sets of landmarks each one
 #: moves.  Each set gets a value of its own (a set's points move together: both
-#: side neck points stay on one neck line), unless
+#: side neck points are found on one neck line), unless
 #: ``CalibrationParams.tune_together`` asks for one value for all of them.
 TUNABLE: dict[str, tuple[tuple[str, ...], ...]] = {
     "neck.girth_deviation": (("back_neck",), ("side_neck_left", "side_neck_right")),

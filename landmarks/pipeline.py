@@ -152,14 +152,11 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
             reruns[(r.parameter, r.value)] = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol,
                                                         neck.minimum if same else None)
                                               if r.parameter.startswith("neck.") else None)
+        # a rule moves points, not curves: the neck line stays the one found with
+        # the method's own parameters (a larger deviation's plane often runs
+        # into the shoulders and gives none), so points it moved lie off it
         rerun = reruns[(r.parameter, r.value)]
         again = rerun.landmarks if rerun is not None else {}
-        if rerun is not None and {"side_neck_left", "side_neck_right"} & set(r.landmarks):
-            # the neck line is the one the corrected side neck points lie near
-            if rerun.neck_line is not None:
-                curves["neck_line"] = rerun.neck_line
-            else:
-                curves.pop("neck_line", None)
         for k in r.landmarks:
             if k in again and again[k].found and lm[k].found:
                 new, old = np.asarray(again[k].position), np.asarray(lm[k].position)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
+from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
                                  scan_variants, tunable_points)
 from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
@@ -135,6 +135,13 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     par = [r for r in prof.rules if r.parameter is not None]
     if par:
         tuned = "; ".join(f"{r.parameter} = {r.value:g} ({', '.join(r.landmarks)})" for r in par)
+        from landmarks import NeckParams
+
+        sets = ((tunable_points("neck.girth_deviation"),) if params.tune_together
+                else TUNABLE["neck.girth_deviation"])
+        kept = [x for x in sets if set(x) & set(cols) and all(r.landmarks != x for r in par)]
+        tuned += "".join(f"; {', '.join(x)}: kept the {NeckParams().girth_deviation:.0%} they were found with"
+                         for x in kept)
     elif not all(s.variants for s in samples):
         tuned = "none (the girth deviation is tuned only when every input is a scan)"
     elif not set(tunable_points("neck.girth_deviation")) & set(cols):

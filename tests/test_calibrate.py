@@ -192,13 +192,23 @@ def test_cli_calibrates_the_girth_deviation_from_scans(sample_paths, tmp_path):
 
     # reference: the back and side neck points that a 17 % deviation finds
     ref = tmp_path / "ref.csv"
-    rows = []
+    rows, mixed = [], []
     for p in sample_paths:
         res = find_landmarks(prepare_scan(p))
         z = deviation_sweep(res.body, res.params.neck, (0.17,))[0.17]
         rows.append([p.stem] + [f"{z[k]:.3f}" for k in ("back_neck", "side_neck_left", "side_neck_right")])
+        # the side neck points as found (9 %): nothing to tune for them
+        mixed.append(rows[-1][:2] + [f"{res.landmarks[k].position[2]:.3f}" for k in ("side_neck_left", "side_neck_right")])
+    header = ["subject", "back_neck", "side_neck_left", "side_neck_right"]
     with open(ref, "w", newline="") as fh:
-        csv.writer(fh).writerows([["subject", "back_neck", "side_neck_left", "side_neck_right"]] + rows)
+        csv.writer(fh).writerows([header] + rows)
+    with open(tmp_path / "mixed.csv", "w", newline="") as fh:
+        csv.writer(fh).writerows([header] + mixed)
+    r3 = _run("calibrate", *sample_paths, "--reference", tmp_path / "mixed.csv", "--out", tmp_path / "m.toml")
+    assert r3.returncode == 0, r3.stderr
+    assert "neck.girth_deviation = 0.17 (back_neck); side_neck_left, side_neck_right: kept the 9%" in r3.stdout
+    assert [r.landmarks for r in load_profile(str(tmp_path / "m.toml")).rules if r.parameter is not None] == [
+        ("back_neck",)]
     out = tmp_path / "scanner.toml"
     r = _run("calibrate", *sample_paths, "--reference", ref, "--out", out)
     assert r.returncode == 0, r.stderr
@@ -331,12 +341,13 @@ def test_back_and_side_neck_points_get_a_girth_deviation_each():
         assert all(abs(z[k] - s.reference[k]) < 1.5 for k in s.reference)
     joint = [r for r in calibrate(samples, params=CalibrationParams(tune_together=True)).rules
              if r.parameter is not None]
-    assert len(joint) == 1 and joint[0].value in (0.13, 0.21) and len(joint[0].landmarks) == 3
+    # together: the value that suits two points of three
+    assert len(joint) == 1 and joint[0].value == 0.21 and len(joint[0].landmarks) == 3
 
 
-def test_a_profile_with_a_deviation_per_point_set_moves_each_set_and_the_neck_line(average_path):
+def test_a_profile_with_a_deviation_per_point_set_moves_each_set(average_path):
     from landmarks.corrections import CorrectionRule, Profile
-    from landmarks.neck import deviation_sweep, find_neck
+    from landmarks.neck import deviation_sweep
 
     scan = prepare_scan(average_path)
     base = find_landmarks(scan)
@@ -351,7 +362,5 @@ def test_a_profile_with_a_deviation_per_point_set_moves_each_set_and_the_neck_li
     for k in ("side_neck_left", "side_neck_right"):
         assert res.landmarks[k].position[2] == pytest.approx(sweep[0.25][k], abs=1e-6)
         assert res.landmarks[k].uncorrected[2] == pytest.approx(base.landmarks[k].position[2], abs=1e-6)
-    # the neck line reported is the one of the run that moved the side neck points
-    line = find_neck(base.body, base.params.neck, 0.25).neck_line
-    assert res.curves["neck_line"].girth == pytest.approx(line.girth, abs=1e-6)
-    assert base.curves["neck_line"].girth != pytest.approx(line.girth, abs=1e-3)
+    # the rules move points, not the neck line found with the method's own deviation
+    assert res.curves["neck_line"].girth == pytest.approx(base.curves["neck_line"].girth, abs=1e-9)
