@@ -60,6 +60,10 @@ class WaistParams:
     def __post_init__(self) -> None:
         if self.recess not in ("back_plane", "minimum"):
             raise ParameterError("waist.recess must be 'back_plane' or 'minimum'")
+        if self.min_sections < 4:  # the back centre profile is a cubic B-spline
+            raise ParameterError(f"waist.min_sections must be at least 4, got {self.min_sections}")
+        if self.range_margin_mm < 0:
+            raise ParameterError(f"waist.range_margin_mm must be 0 or more, got {self.range_margin_mm}")
 
 
 @dataclass(frozen=True)
@@ -137,6 +141,14 @@ class ShapeParams:
     def __post_init__(self) -> None:
         if self.arms_close_mm < 0:
             raise ParameterError("shape.arms_close_mm must be 0 or more")
+        if not self.density_kg_l > 0:
+            raise ParameterError(f"shape.density_kg_l must be positive, got {self.density_kg_l}")
+        for lo, hi in (("bmi_thin", "bmi_obese"), ("neck_slope_forward", "neck_slope_backward"),
+                       ("shoulder_raised_deg", "shoulder_sloped_deg"),
+                       ("upper_body_forward_deg", "upper_body_backward_deg")):
+            if not getattr(self, lo) < getattr(self, hi):
+                raise ParameterError(f"shape.{lo} must be below shape.{hi}, got {getattr(self, lo)} and "
+                                     f"{getattr(self, hi)}")
 
 
 @dataclass(frozen=True)

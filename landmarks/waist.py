@@ -50,11 +50,12 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
         return {}, None
     front, back = midline_points(c, p.midline_x_mm)
     out = {}
-    if front is None:
-        return {}, c
+    if front is None or back is None:
+        why = "the waist section at the back waist height does not cross the mid-sagittal plane"
+        return {k: Landmark.missing(k, why) for k in ("front_waist", "side_waist_left", "side_waist_right")}, c
     out["front_waist"] = Landmark.at("front_waist", front, "waist section on the mid-sagittal plane, front")
     y_mid = 0.5 * (front[1] + back[1])
-    for side, pt in zip(("left", "right"), side_points(c, y_mid)):
+    for side, pt in zip(("left", "right"), side_points(c, y_mid, p.midline_x_mm)):
         lid = f"side_waist_{side}"
         if pt is not None:
             out[lid] = Landmark.at(lid, pt, "waist section at half the depth")

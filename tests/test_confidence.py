@@ -62,8 +62,11 @@ def test_ranges_are_in_the_json_and_bad_tolerances_are_refused(scan):
     res = find_landmarks(scan)
     d = json.loads(json.dumps(res.to_dict()))
     for k in RANGED:
+        # the JSON carries the finder's range, not one rebuilt around the point
+        assert d["details"][k]["height_range_canonical_mm"] == pytest.approx(list(res.landmarks[k].height_range),
+                                                                              abs=1e-9)
         lo, hi = d["details"][k]["height_range_canonical_mm"]
-        assert lo <= d["landmarks_canonical_mm"][k][2] <= hi
+        assert hi - lo > 1.0, k
     assert d["details"]["axilla_left"]["height_range_canonical_mm"] is None
     with pytest.raises(ParameterError):
         LandmarkParams().with_overrides({"confidence.flat_tolerance_mm": 0.0})

@@ -53,6 +53,10 @@ def test_anatomical_order(results):
         assert y["front_waist"] < y["side_waist_left"] < y["back_waist"]
         assert y["bust_left"] < y["front_axilla_fold_left"]
         assert x["shoulder_left"] > x["side_neck_left"] > 0
+        # every bilateral point on its own side (a swap is mirror-consistent)
+        for k in x:
+            if k.endswith("_left"):
+                assert x[k] > 10.0 and x[k.replace("_left", "_right")] < -10.0, k
         assert abs(x["back_neck"]) < 1 and abs(x["front_waist"]) < 1
         assert z["side_neck_left"] > z["scapular_left"] > z["back_waist"]
         assert y["back_protrusion_left"] > y["back_waist"]
