@@ -96,7 +96,7 @@ def read_sample(path: Path, ids: set[str]) -> Sample | None:
 
 def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike, out: str | os.PathLike,
                   id_column: str | None = None, units: str = "mm", name: str | None = None,
-                  params: CalibrationParams = CalibrationParams()) -> str:
+                  params: CalibrationParams = CalibrationParams(), description: str | None = None) -> str:
     """Calibrate a profile and write it as TOML.
 
     Args:
@@ -109,6 +109,8 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         id_column, units: of the CSV.
         name: the profile's name (default: the output file's stem).
         params: calibration thresholds.
+        description: the profile's description (default: what it was
+            calibrated on).
 
     Returns:
         A Markdown summary: the rules and each landmark's differences before
@@ -130,7 +132,7 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         raise ParameterError(f"only {len(samples)} landmark files or scans match subjects of {reference}; "
                              f"calibration needs at least {params.min_group_n}")
     prof = calibrate(samples, cols, params, name or Path(out).stem,
-                     f"calibrated on {len(samples)} subjects against {Path(reference).name}")
+                     description or f"calibrated on {len(samples)} subjects against {Path(reference).name}")
     write_text(out, profile_to_toml(prof))
     par = [r for r in prof.rules if r.parameter is not None]
     if par:

@@ -26,7 +26,8 @@ def _add_method_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
                    help="override one method parameter, e.g. --set bust.contour_angle_deg=30")
     p.add_argument("--profile", default="none",
-                   help="group corrections: none, study, or a TOML profile file (default %(default)s)")
+                   help="group corrections: none, study (the published ones), anny (calibrated on generated "
+                        "bodies against anatomical landmarks), or a TOML profile file (default %(default)s)")
 
 
 def _add_landmark_options(p: argparse.ArgumentParser) -> None:

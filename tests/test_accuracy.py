@@ -50,3 +50,28 @@ def test_heights_near_references(sample_paths, name):
     for side in ("left", "right"):
         truth = scan.frame.to_canonical(ref[f"bust_{side}"][None])[0]
         assert np.linalg.norm(np.asarray(res.landmarks[f"bust_{side}"].position) - truth) < 12.0
+
+
+@pytest.mark.parametrize("name", ["female_thin", "female_average", "female_high_bmi"])
+def test_the_shipped_anny_profile_still_fits_its_bodies(sample_paths, name):
+    """The three samples are among the 35 generated bodies the ``anny`` profile
+    was calibrated on (benchmarks/make_anny_profile.py): in-sample, every
+    height lies within a few mm of its reference.  This fails when a change to
+    the method leaves the profile's offsets stale: rebuild it then."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parent.parent / "benchmarks"))
+    from accuracy import truth_heights
+
+    path = [p for p in sample_paths if p.stem == name][0]
+    scan = prepare_scan(path)
+    ref = {k: scan.frame.to_canonical(np.asarray(v["position_mm"])[None])[0]
+           for k, v in REF["samples"][path.name]["landmarks"].items()}
+    want = truth_heights(ref)
+    res = find_landmarks(scan, profile="anny")
+    errs = {k: res.landmarks[k].position[2] - z for k, z in want.items() if k in res.landmarks}
+    assert len(errs) == 22 and all(res.landmarks[k].found for k in errs)
+    assert max(abs(e) for e in errs.values()) <= 5.0, errs
+    # uncorrected, the same heights are up to 13-29 mm off: the profile does the work
+    raw = {k: res.landmarks[k].uncorrected[2] - z for k, z in want.items() if k in res.landmarks}
+    assert max(abs(e) for e in raw.values()) > 10.0
