@@ -5,8 +5,11 @@ landmarks it lists when the body falls in ``group`` of ``factor`` ("bmi",
 "neck", "shoulder", "upper_body", "arms" (close/apart, not a study factor); or
 "all", every body), either as an ``offset_mm`` added to the
 position or as a ``parameter`` of the method set to ``value`` before the
-landmark is found again.  ``study`` (the published corrections) and ``none``
-ship with scanblock; a user passes a file of their own for their scanner.
+landmark is found again.  ``study`` (the published corrections), ``anny``
+(calibrated on generated bodies, ``benchmarks/make_anny_profile.py``) and
+``none`` ship with scanblock; a user passes a file of their own for their
+scanner.  Offsets are vertical; a point they leave in the air is put back on
+the surface at its corrected height (:func:`onto_surface`).
 """
 
 from __future__ import annotations
@@ -16,7 +19,9 @@ from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
-from surfacing import ParameterError
+import numpy as np
+
+from surfacing import ParameterError, Plane
 
 from .results import Correction, Landmark, ShapeFactors
 
@@ -105,7 +110,8 @@ def active_rules(profile: Profile, factors: ShapeFactors) -> list[CorrectionRule
 
 
 def apply_offsets(lm: dict[str, Landmark], rules: list[CorrectionRule]) -> tuple[dict[str, Landmark], list[Correction]]:
-    """Add the offsets of the active rules; the uncorrected position is kept."""
+    """Add the offsets of the active rules; the uncorrected position is kept
+    (a height range moves with its point)."""
     out = dict(lm)
     done = []
     for r in rules:
@@ -116,6 +122,69 @@ def apply_offsets(lm: dict[str, Landmark], rules: list[CorrectionRule]) -> tuple
             if l is None or l.position is None:
                 continue
             pos = tuple(a + b for a, b in zip(l.position, r.offset_mm))
-            out[k] = replace(l, position=pos, method=l.method + f"; corrected {r.factor}={r.group}")
+            hr = None if l.height_range is None else tuple(z + r.offset_mm[2] for z in l.height_range)
+            out[k] = replace(l, position=pos, method=l.method + f"; corrected {r.factor}={r.group}", height_range=hr)
             done.append(Correction(k, f"{r.factor}={r.group}", r.offset_mm))
+    return out, done
+
+
+_SLAB_MM = 50.0  # half-height of the scan cut around a point's height (not a method number)
+
+
+def _nearest_on_loops(loops, q: np.ndarray) -> tuple[float, np.ndarray] | None:
+    """Distance from the 2D point ``q`` to the nearest closed polyline of
+    ``loops``, and that nearest point."""
+    best = None
+    for lp in loops:
+        a = lp.points
+        b = np.roll(a, -1, axis=0)
+        ab = b - a
+        t = np.clip(np.einsum("ij,ij->i", q - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12), 0.0, 1.0)
+        c = a + t[:, None] * ab
+        d = np.linalg.norm(c - q, axis=1)
+        i = int(np.argmin(d))
+        if best is None or d[i] < best[0]:
+            best = (float(d[i]), c[i])
+    return best
+
+
+def onto_surface(body, lm: dict[str, Landmark], ids, p) -> tuple[dict[str, Landmark], list[Correction]]:
+    """Put the corrected points ``ids`` that lie in the air back on the surface.
+
+    Args:
+        body: the scan's :class:`landmarks.body.Body`.
+        lm: the landmarks, corrected.
+        ids: the IDs a correction moved.
+        p: :class:`landmarks.params.CorrectionParams`.
+
+    Returns:
+        The landmarks, and a correction ("surface") for each point moved: the
+        nearest point of the horizontal section at its height, the height kept.
+        A point inside a loop of that section (inside the body) stays; one
+        farther than ``p.onto_surface_max_mm`` stays with a warning.
+    """
+    out, done = dict(lm), []
+    if not p.onto_surface:
+        return out, done
+    for k in ids:
+        l = out.get(k)
+        if l is None or l.position is None:
+            continue
+        pos = np.asarray(l.position, dtype=float)
+        # a slab wide enough to hold whole faces of a coarse mesh
+        sec = body.section(Plane.horizontal(float(pos[2])), float(pos[2]) - _SLAB_MM, float(pos[2]) + _SLAB_MM)
+        q = np.asarray(sec.plane.to_local(pos[None])[0][:2], dtype=float)
+        if not sec.loops or any(lp.contains(q) for lp in sec.loops):
+            continue
+        hit = _nearest_on_loops(sec.loops, q)
+        if hit is None or hit[0] < p.onto_surface_min_mm:
+            continue
+        if hit[0] > p.onto_surface_max_mm:
+            out[k] = replace(l, warnings=l.warnings + (f"the corrected point lies {hit[0]:.0f} mm off the surface",))
+            continue
+        w = sec.plane.to_world(hit[1][None])[0]
+        new = (float(w[0]), float(w[1]), float(pos[2]))
+        out[k] = replace(l, position=new, method=l.method + "; put on the surface at its corrected height")
+        done.append(Correction(k, "surface", (new[0] - pos[0], new[1] - pos[1], 0.0),
+                               "moved horizontally onto the surface at the corrected height"))
     return out, done

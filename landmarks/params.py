@@ -146,8 +146,8 @@ class ShapeParams:
         for lo, hi in (("bmi_thin", "bmi_obese"), ("neck_slope_forward", "neck_slope_backward"),
                        ("shoulder_raised_deg", "shoulder_sloped_deg"),
                        ("upper_body_forward_deg", "upper_body_backward_deg")):
-            if not getattr(self, lo) < getattr(self, hi):
-                raise ParameterError(f"shape.{lo} must be below shape.{hi}, got {getattr(self, lo)} and "
+            if not getattr(self, lo) <= getattr(self, hi):  # equal: two groups, no middle one
+                raise ParameterError(f"shape.{lo} must not exceed shape.{hi}, got {getattr(self, lo)} and "
                                      f"{getattr(self, hi)}")
 
 
@@ -206,6 +206,33 @@ class ConfidenceParams:
 
 
 @dataclass(frozen=True)
+class CorrectionParams:
+    """Where corrected points are put.
+
+    Attributes:
+        onto_surface: a point that a correction (offset or parameter rule)
+            left in the air off the body is moved horizontally onto the
+            surface at its corrected height: the nearest point of the
+            horizontal section there.  Heights are kept.  A point moved inside the
+            body stays where the offset put it (the study's axilla offsets lift
+            the axilla into the armpit).  False: corrected points stay where
+            the offsets put them.
+        onto_surface_max_mm: ...but a point farther than this from the surface
+            stays, with a warning.
+        onto_surface_min_mm: a point nearer the surface than this is on it.
+    """
+
+    onto_surface: bool = True
+    onto_surface_max_mm: float = 60.0
+    onto_surface_min_mm: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.onto_surface_min_mm < self.onto_surface_max_mm:
+            raise ParameterError("correction.onto_surface_min_mm and _max_mm must satisfy 0 <= min < max, got "
+                                 f"{self.onto_surface_min_mm} and {self.onto_surface_max_mm}")
+
+
+@dataclass(frozen=True)
 class LandmarkParams:
     """All parameters of the landmark method."""
 
@@ -218,6 +245,7 @@ class LandmarkParams:
     shape: ShapeParams = field(default_factory=ShapeParams)
     measure: MeasureParams = field(default_factory=MeasureParams)
     confidence: ConfidenceParams = field(default_factory=ConfidenceParams)
+    correction: CorrectionParams = field(default_factory=CorrectionParams)
 
     def to_dict(self) -> dict:
         """Nested plain dict (tuples as lists)."""
@@ -249,6 +277,7 @@ class LandmarkParams:
             else:
                 flat[k] = v
         groups = {f.name: getattr(self, f.name) for f in fields(self)}
+        changes: dict[str, dict[str, object]] = {}
         for key, val in flat.items():
             if "." not in key:
                 raise ParameterError(f"parameter {key!r} must be written group.name")
@@ -256,10 +285,13 @@ class LandmarkParams:
             if g not in groups:
                 raise ParameterError(f"unknown parameter group {g!r} (one of {', '.join(groups)})")
             cur = groups[g]
-            types = {f.name: f for f in fields(cur)}
-            if name not in types:
+            if name not in {f.name for f in fields(cur)}:
                 raise ParameterError(f"unknown parameter {key!r}")
-            groups[g] = replace(cur, **{name: coerce(getattr(cur, name), val, key)})
+            changes.setdefault(g, {})[name] = coerce(getattr(cur, name), val, key)
+        # each group validated once, with all its changes (limits that must stay
+        # ordered can be moved together in any order)
+        for g, kw in changes.items():
+            groups[g] = replace(groups[g], **kw)
         return LandmarkParams(**groups)
 
     @classmethod

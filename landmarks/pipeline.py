@@ -13,7 +13,7 @@ from .armscye import find_armscye
 from .back import find_back
 from .body import Body
 from .bust import find_bust
-from .corrections import Profile, active_rules, apply_offsets, load_profile
+from .corrections import Profile, active_rules, apply_offsets, load_profile, onto_surface
 from .neck import NeckResult, find_neck
 from .params import LandmarkParams
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
@@ -91,7 +91,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     Args:
         scan: a canonical scan (:func:`surfacing.prepare_scan`).
         params: the method's parameters.
-        profile: correction profile name ("none", "study") or a :class:`Profile`.
+        profile: correction profile name ("none", "study", "anny") or a :class:`Profile`.
         weight_kg: the subject's weight for the BMI; else estimated from volume.
         sections, fit: sectioning and fitting parameters (the stack spacing
             comes from ``params.stack``).
@@ -166,6 +166,8 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
                                        f"{r.parameter} = {r.value}"))
     lm, offs = apply_offsets(lm, rules)
     done += offs
+    lm, placed = onto_surface(body, lm, dict.fromkeys(c.landmark for c in done), params.correction)
+    done += placed
     t["corrections"] = time.perf_counter()
     ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}
     keys = list(t)

@@ -92,6 +92,13 @@ def test_shape_and_waist_parameters_are_checked():
                 {"shoulder_sloped_deg": 20.0}, {"upper_body_backward_deg": 9.0}):
         with pytest.raises(ParameterError):
             ShapeParams(**bad)
+    # limits moved together are checked together, in either order; equal limits split in two
+    from landmarks.params import LandmarkParams
+
+    for order in (("shape.bmi_thin", "shape.bmi_obese"), ("shape.bmi_obese", "shape.bmi_thin")):
+        got = LandmarkParams().with_overrides({k: {"shape.bmi_thin": 26.0, "shape.bmi_obese": 30.0}[k] for k in order})
+        assert (got.shape.bmi_thin, got.shape.bmi_obese) == (26.0, 30.0)
+    ShapeParams(shoulder_raised_deg=24.0, shoulder_sloped_deg=24.0)
     # the back centre profile is a cubic B-spline: it needs four sections
     for bad in ({"min_sections": 3}, {"range_margin_mm": -1.0}):
         with pytest.raises(ParameterError):
