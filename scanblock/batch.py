@@ -4,7 +4,7 @@ stops the batch.
 
 For each scan ``NAME`` the folder ``OUT/NAME/`` receives ``landmarks.json``,
 ``measurements.json`` (written last: its presence marks the scan done, and a
-rerun skips it), ``measurements.csv``, ``NAME.smis`` (Seamly2D) and
+rerun with the same options, ``batch_options.json``, skips it), ``measurements.csv``, ``NAME.smis`` (Seamly2D) and
 ``freesewing.json`` and the bodice block (``block.json``, DXF and SVG by
 default).  ``OUT/measurements.csv`` aggregates every scan's
 measurements, shape factors and groups; ``OUT/summary.json`` lists each
@@ -154,8 +154,14 @@ class BatchSummary:
         return d
 
 
-def _write_scan(folder: Path, r: dict) -> None:
+def _options_stamp(options: BatchOptions) -> dict:
+    """The options a scan's outputs were made with, as JSON reads them back."""
+    return json.loads(json.dumps(asdict(options)))
+
+
+def _write_scan(folder: Path, r: dict, options: BatchOptions) -> None:
     name = folder.name
+    write_json(folder / "batch_options.json", _options_stamp(options))
     write_json(folder / "landmarks.json", r["landmarks"])
     write_text(folder / "measurements.csv", r["measurements_csv"])
     write_text(folder / f"{name}.smis", r["seamly2d"])
@@ -251,7 +257,8 @@ def _results(todo: list[tuple[str, Path]], options: BatchOptions, workers: int, 
 
 def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = None, scheduler=None,
               options: BatchOptions = BatchOptions(), progress: bool = True) -> BatchSummary:
-    """Process many scans; finished ones (``OUT/NAME/measurements.json``) are skipped.
+    """Process many scans; finished ones (``OUT/NAME/measurements.json``, made
+    with the same options: ``OUT/NAME/batch_options.json``) are skipped.
 
     Args:
         inputs: scan files, folders and glob patterns.
@@ -283,12 +290,15 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
         done = outd / name / "measurements.json"
         if done.is_file():
             try:
+                # another profile, configuration or frame option: process it again
+                if json.loads((outd / name / "batch_options.json").read_text()) != _options_stamp(options):
+                    raise KeyError("options")
                 meas = json.loads(done.read_text())
                 rows[name] = _row(name, str(p), "skipped", meas, ids)
                 summary.scans.append({"name": name, "source": str(p), "status": "skipped", "error": "", "seconds": 0.0})
                 continue
             except (OSError, json.JSONDecodeError, KeyError):
-                pass  # unreadable: process it again
+                pass  # unreadable, or made otherwise: process it again
         todo.append((name, p))
     for item, why in bad:
         summary.scans.append({"name": "", "source": item, "status": "error", "error": why, "seconds": 0.0})
@@ -297,7 +307,7 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
     for name, r in _results(todo, options, workers, scheduler):
         src = r["source"]
         if r["status"] == "ok":
-            _write_scan(outd / name, r)
+            _write_scan(outd / name, r, options)
             rows[name] = _row(name, src, "ok", r["measurements"], ids)
         else:
             rows[name] = _row(name, src, "error", None, ids)

@@ -63,6 +63,22 @@ def test_rerun_skips_finished_scans(serial, scans):
         {**r, "status": "skipped"} for r in csv.DictReader(before.splitlines()) if r["status"] == "ok"]
 
 
+def test_rerun_with_other_options_processes_again(scans, tmp_path):
+    from scanblock.batch import BatchOptions
+
+    one = scans / "female_thin.ply"
+    run_batch([str(one)], tmp_path, workers=1, progress=False, options=BatchOptions(block_formats=()))
+    s = run_batch([str(one)], tmp_path, workers=1, progress=False,
+                  options=BatchOptions(profile="study", block_formats=()))
+    # another profile: not the earlier run's results
+    assert [x["status"] for x in s.scans] == ["ok"]
+    lm = json.loads((tmp_path / "female_thin" / "landmarks.json").read_text())
+    assert lm["profile"] == "study"
+    s = run_batch([str(one)], tmp_path, workers=1, progress=False,
+                  options=BatchOptions(profile="study", block_formats=()))
+    assert [x["status"] for x in s.scans] == ["skipped"]
+
+
 def _same(out_a, out_b):
     # "skipped" (done by an earlier run) and "ok" are the same result
     a = [{**r, "status": r["status"].replace("skipped", "ok")} for r in _rows(out_a)]
