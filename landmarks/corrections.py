@@ -148,20 +148,22 @@ def _nearest_on_loops(loops, q: np.ndarray) -> tuple[float, np.ndarray] | None:
     return best
 
 
-def onto_surface(body, lm: dict[str, Landmark], ids, p) -> tuple[dict[str, Landmark], list[Correction]]:
-    """Put the corrected points ``ids`` that lie in the air back on the surface.
+def onto_surface(body, lm: dict[str, Landmark], ids, p, always=()) -> tuple[dict[str, Landmark], list[Correction]]:
+    """Put corrected points back on the surface at their corrected heights.
 
     Args:
         body: the scan's :class:`landmarks.body.Body`.
         lm: the landmarks, corrected.
         ids: the IDs a correction moved.
         p: :class:`landmarks.params.CorrectionParams`.
+        always: of those, the IDs a parameter rule gave a new height: they go
+            onto the surface from inside the body too (an offset's point only
+            from the air: the study's axilla offsets lift it into the armpit).
 
     Returns:
         The landmarks, and a correction ("surface") for each point moved: the
         nearest point of the horizontal section at its height, the height kept.
-        A point inside a loop of that section (inside the body) stays; one
-        farther than ``p.onto_surface_max_mm`` stays with a warning.
+        A point farther than ``p.onto_surface_max_mm`` stays, with a warning.
     """
     out, done = dict(lm), []
     if not p.onto_surface:
@@ -174,7 +176,7 @@ def onto_surface(body, lm: dict[str, Landmark], ids, p) -> tuple[dict[str, Landm
         # a slab wide enough to hold whole faces of a coarse mesh
         sec = body.section(Plane.horizontal(float(pos[2])), float(pos[2]) - _SLAB_MM, float(pos[2]) + _SLAB_MM)
         q = np.asarray(sec.plane.to_local(pos[None])[0][:2], dtype=float)
-        if not sec.loops or any(lp.contains(q) for lp in sec.loops):
+        if not sec.loops or (k not in always and any(lp.contains(q) for lp in sec.loops)):
             continue
         hit = _nearest_on_loops(sec.loops, q)
         if hit is None or hit[0] < p.onto_surface_min_mm:

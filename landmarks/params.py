@@ -210,13 +210,15 @@ class CorrectionParams:
     """Where corrected points are put.
 
     Attributes:
-        onto_surface: a point that a correction (offset or parameter rule)
-            left in the air off the body is moved horizontally onto the
+        onto_surface: a corrected point is moved horizontally onto the
             surface at its corrected height: the nearest point of the
-            horizontal section there.  Heights are kept.  A point moved inside the
-            body stays where the offset put it (the study's axilla offsets lift
-            the axilla into the armpit).  False: corrected points stay where
-            the offsets put them.
+            horizontal section there.  Heights are kept.  A parameter rule sets
+            a point's height (across the body it stays where the method found
+            it), and the point always goes onto the surface; an offset's point
+            only when the offset left it in the air (one moved inside the body
+            stays: the study's axilla offsets lift the axilla into the
+            armpit).  False: corrected points stay where the corrections put
+            them.
         onto_surface_max_mm: ...but a point farther than this from the surface
             stays, with a warning.
         onto_surface_min_mm: a point nearer the surface than this is on it.

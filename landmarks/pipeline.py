@@ -159,14 +159,19 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         again = rerun.landmarks if rerun is not None else {}
         for k in r.landmarks:
             if k in again and again[k].found and lm[k].found:
-                new, old = np.asarray(again[k].position), np.asarray(lm[k].position)
-                lm[k] = replace(again[k], uncorrected=lm[k].uncorrected,
-                                method=again[k].method + f"; corrected {r.factor}={r.group}")
-                done.append(Correction(k, f"{r.factor}={r.group}", tuple(float(x) for x in new - old),
+                # the rule sets the height; across the body the point stays where
+                # the method found it (then goes onto the surface there): a larger
+                # deviation's own side neck points slide out over the shoulders
+                old = lm[k].position
+                new = (old[0], old[1], float(again[k].position[2]))
+                lm[k] = replace(again[k], position=new, uncorrected=lm[k].uncorrected,
+                                method=again[k].method + f"; height corrected {r.factor}={r.group}")
+                done.append(Correction(k, f"{r.factor}={r.group}", (0.0, 0.0, new[2] - old[2]),
                                        f"{r.parameter} = {r.value}"))
+    by_rule = dict.fromkeys(c.landmark for c in done)
     lm, offs = apply_offsets(lm, rules)
     done += offs
-    lm, placed = onto_surface(body, lm, dict.fromkeys(c.landmark for c in done), params.correction)
+    lm, placed = onto_surface(body, lm, dict.fromkeys(c.landmark for c in done), params.correction, by_rule)
     done += placed
     t["corrections"] = time.perf_counter()
     ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}

@@ -364,3 +364,15 @@ def test_a_profile_with_a_deviation_per_point_set_moves_each_set(average_path):
         assert res.landmarks[k].uncorrected[2] == pytest.approx(base.landmarks[k].position[2], abs=1e-6)
     # the rules move points, not the neck line found with the method's own deviation
     assert res.curves["neck_line"].girth == pytest.approx(base.curves["neck_line"].girth, abs=1e-9)
+    # a rule sets heights: across the body the side neck points stay near where the method found
+    # them, on the surface, while the 25 % run's own points lie out over the shoulders
+    import trimesh
+
+    from landmarks.neck import find_neck
+
+    own = find_neck(base.body, base.params.neck, 0.25).landmarks
+    mesh = trimesh.Trimesh(scan.vertices, scan.faces, process=False)
+    for k in ("side_neck_left", "side_neck_right"):
+        got, unc = np.asarray(res.landmarks[k].position), np.asarray(res.landmarks[k].uncorrected)
+        assert trimesh.proximity.closest_point(mesh, got[None])[1][0] < 1.0
+        assert abs(own[k].position[0]) - abs(unc[0]) > 2.0 * max(abs(got[0]) - abs(unc[0]), 1.0)
