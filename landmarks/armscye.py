@@ -100,14 +100,13 @@ def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray]
 
 
 def _hole_above(body: Body, ax: np.ndarray, p: ArmscyeParams) -> bool:
-    """Whether a torso loop of the stack sections within ``span_mm`` of the
-    temporary axilla's height (``axilla_hole_check_mm``) crossed a hole in the
-    scan next to it (a bridging span, longer than ``axilla_hole_bridge_spacings``
-    median point spacings, with its middle within ``axilla_hole_reach_mm`` of
-    it): where a hole takes
-    the armpit, the arm is merged with the torso across it, or its own loop
-    ends early, and the highest section holding it apart is no longer just
-    below the armpit."""
+    """Whether a torso loop of the stack sections within ``axilla_hole_check_mm``
+    of the temporary axilla's height crossed a hole in the scan next to it (a
+    bridging span, longer than ``axilla_hole_bridge_spacings`` median point
+    spacings, with its middle within ``axilla_hole_reach_mm`` of it): where a
+    hole takes the armpit, the arm is merged with the torso across it, or its
+    own loop ends early, and the highest section holding it apart is no longer
+    just below the armpit."""
     zs = body.heights
     for i in np.flatnonzero(np.abs(zs - ax[2]) <= p.axilla_hole_check_mm):
         t = body.stack[i].torso

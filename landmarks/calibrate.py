@@ -142,6 +142,11 @@ def tunable_points(par: str) -> tuple[str, ...]:
     return tuple(k for s in TUNABLE[par] for k in s)
 
 
+def tuned_sets(par: str, params: CalibrationParams) -> tuple[tuple[str, ...], ...]:
+    """The point sets that each get a value of ``par`` of their own."""
+    return (tunable_points(par),) if params.tune_together else TUNABLE[par]
+
+
 def scan_variants(result, params: CalibrationParams = CalibrationParams()) -> dict:
     """:attr:`Sample.variants` of a landmark run (a
     :class:`landmarks.LandmarkResult`): the heights of the points each
@@ -211,8 +216,7 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
     rules: list[CorrectionRule] = []
     heights = [dict(s.measured) for s in samples]
     for par in TUNABLE:
-        sets = (tunable_points(par),) if params.tune_together else TUNABLE[par]
-        for dependent in sets:
+        for dependent in tuned_sets(par, params):
             # chosen on the set's points with references, applied to every
             # point of the set (both side neck points stay on one neck line)
             chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params)

@@ -140,34 +140,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     factors = shape_factors(body, lm, params.shape, weight_kg, float(np.mean(gaps)) if gaps else None)
     t["shape"] = time.perf_counter()
     rules = active_rules(prof, factors)
-    done: list[Correction] = []
-    reruns: dict[tuple[str, float], NeckResult | None] = {}
-    for r in rules:
-        if r.parameter is None:
-            continue
-        if (r.parameter, r.value) not in reruns:  # two point sets may share a value
-            p2 = params.with_overrides({r.parameter: r.value})
-            # steps 1-2 do not depend on the girth deviation: reuse them when only it changes
-            same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
-            reruns[(r.parameter, r.value)] = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol,
-                                                        neck.minimum if same else None)
-                                              if r.parameter.startswith("neck.") else None)
-        # a rule moves points, not curves: the neck line stays the one found with
-        # the method's own parameters (a larger deviation's plane often runs
-        # into the shoulders and gives none), so points it moved lie off it
-        rerun = reruns[(r.parameter, r.value)]
-        again = rerun.landmarks if rerun is not None else {}
-        for k in r.landmarks:
-            if k in again and again[k].found and lm[k].found:
-                # the rule sets the height; across the body the point stays where
-                # the method found it (then goes onto the surface there): a larger
-                # deviation's own side neck points slide out over the shoulders
-                old = lm[k].position
-                new = (old[0], old[1], float(again[k].position[2]))
-                lm[k] = replace(again[k], position=new, uncorrected=lm[k].uncorrected,
-                                method=again[k].method + f"; height corrected {r.factor}={r.group}")
-                done.append(Correction(k, f"{r.factor}={r.group}", (0.0, 0.0, new[2] - old[2]),
-                                       f"{r.parameter} = {r.value}"))
+    lm, done = _parameter_rules(body, lm, rules, params, neck, tol)
     by_rule = dict.fromkeys(c.landmark for c in done)
     lm, offs = apply_offsets(lm, rules)
     done += offs
@@ -178,3 +151,38 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     keys = list(t)
     timings = {k: t[k] - t[keys[i - 1]] for i, k in enumerate(keys) if i}
     return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings, body)
+
+
+def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: LandmarkParams, neck: NeckResult,
+                     tol: float) -> tuple[dict[str, Landmark], list[Correction]]:
+    """Apply the active rules that set a method parameter: each point they
+    list takes the height found again with the rule's value (the neck is
+    found once per value; steps 1-2 are reused when only the girth deviation
+    changes).  A rule sets the height only: across the body the point stays
+    where the method found it (then goes onto the surface there), as a larger
+    deviation's own side neck points slide out over the shoulders.  A rule
+    moves points, not curves: the neck line stays the one found with the
+    method's own parameters (a larger deviation's plane often runs into the
+    shoulders and gives none), so points it moved lie off it."""
+    lm, done = dict(lm), []
+    reruns: dict[tuple[str, float], NeckResult | None] = {}
+    for r in rules:
+        if r.parameter is None:
+            continue
+        if (r.parameter, r.value) not in reruns:
+            p2 = params.with_overrides({r.parameter: r.value})
+            same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
+            reruns[(r.parameter, r.value)] = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol,
+                                                        neck.minimum if same else None)
+                                              if r.parameter.startswith("neck.") else None)
+        rerun = reruns[(r.parameter, r.value)]
+        again = rerun.landmarks if rerun is not None else {}
+        for k in r.landmarks:
+            if k in again and again[k].found and lm[k].found:
+                old = lm[k].position
+                new = (old[0], old[1], float(again[k].position[2]))
+                lm[k] = replace(again[k], position=new, uncorrected=lm[k].uncorrected,
+                                method=again[k].method + f"; height corrected {r.factor}={r.group}")
+                done.append(Correction(k, f"{r.factor}={r.group}", (0.0, 0.0, new[2] - old[2]),
+                                       f"{r.parameter} = {r.value}"))
+    return lm, done

@@ -159,6 +159,18 @@ def _options_stamp(options: BatchOptions) -> dict:
     return json.loads(json.dumps(asdict(options)))
 
 
+def _finished(folder: Path, options: BatchOptions) -> dict | None:
+    """The measurements of a scan an earlier run finished with the same
+    options (None: not finished, unreadable, or made with other options)."""
+    try:
+        if json.loads((folder / "batch_options.json").read_text()) != _options_stamp(options):
+            return None
+        meas = json.loads((folder / "measurements.json").read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    return meas if isinstance(meas, dict) and isinstance(meas.get("measurements"), dict) else None
+
+
 def _write_scan(folder: Path, r: dict, options: BatchOptions) -> None:
     name = folder.name
     write_json(folder / "batch_options.json", _options_stamp(options))
@@ -287,18 +299,11 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
     t0 = time.perf_counter()
     todo = []
     for name, p in zip(names, paths):
-        done = outd / name / "measurements.json"
-        if done.is_file():
-            try:
-                # another profile, configuration or frame option: process it again
-                if json.loads((outd / name / "batch_options.json").read_text()) != _options_stamp(options):
-                    raise KeyError("options")
-                meas = json.loads(done.read_text())
-                rows[name] = _row(name, str(p), "skipped", meas, ids)
-                summary.scans.append({"name": name, "source": str(p), "status": "skipped", "error": "", "seconds": 0.0})
-                continue
-            except (OSError, json.JSONDecodeError, KeyError):
-                pass  # unreadable, or made otherwise: process it again
+        meas = _finished(outd / name, options)
+        if meas is not None:
+            rows[name] = _row(name, str(p), "skipped", meas, ids)
+            summary.scans.append({"name": name, "source": str(p), "status": "skipped", "error": "", "seconds": 0.0})
+            continue
         todo.append((name, p))
     for item, why in bad:
         summary.scans.append({"name": "", "source": item, "status": "error", "error": why, "seconds": 0.0})

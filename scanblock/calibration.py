@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
-                                 scan_variants, tunable_points)
+from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
+                                 scan_variants, tunable_points, tuned_sets)
 from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
 from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
@@ -134,25 +134,21 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     prof = calibrate(samples, cols, params, name or Path(out).stem,
                      description or f"calibrated on {len(samples)} subjects against {Path(reference).name}")
     write_text(out, profile_to_toml(prof))
+    from landmarks import NeckParams
+
+    found_with = f"{NeckParams().girth_deviation:.0%}"
     par = [r for r in prof.rules if r.parameter is not None]
     if par:
         tuned = "; ".join(f"{r.parameter} = {r.value:g} ({', '.join(r.landmarks)})" for r in par)
-        from landmarks import NeckParams
-
-        sets = ((tunable_points("neck.girth_deviation"),) if params.tune_together
-                else TUNABLE["neck.girth_deviation"])
-        kept = [x for x in sets if set(x) & set(cols) and all(r.landmarks != x for r in par)]
-        tuned += "".join(f"; {', '.join(x)}: kept the {NeckParams().girth_deviation:.0%} they were found with"
-                         for x in kept)
+        kept = [x for x in tuned_sets("neck.girth_deviation", params)
+                if set(x) & set(cols) and all(r.landmarks != x for r in par)]
+        tuned += "".join(f"; {', '.join(x)}: kept the {found_with} they were found with" for x in kept)
     elif not all(s.variants for s in samples):
         tuned = "none (the girth deviation is tuned only when every input is a scan)"
     elif not set(tunable_points("neck.girth_deviation")) & set(cols):
         tuned = "none (the reference has no back or side neck heights to tune the girth deviation on)"
     else:
-        from landmarks import NeckParams
-
-        tuned = (f"none (no girth deviation predicts better than the {NeckParams().girth_deviation:.0%} "
-                 "the points were found with)")
+        tuned = f"none (no girth deviation predicts better than the {found_with} the points were found with)"
     lines = [f"# Calibration profile {prof.name!r} ({len(samples)} subjects)", "",
              f"Parameters set: {tuned}", "",
              "| landmark | n | mean dif before | SD before | rules | mean dif after | SD after |",
