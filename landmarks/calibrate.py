@@ -53,10 +53,26 @@ class CalibrationParams:
         min_offset_mm: ...and the offset is at least this large.
         deviation_grid: the girth deviations (step 3 of the neck) whose back
             and side neck heights :func:`landmarks.neck.deviation_sweep`
-            records for calibration (the study: 0.09, thin group 0.11).
+            records for calibration (the study: 0.09, thin group 0.11).  It
+            reaches 0.49: the side neck points' best value lies beyond 0.25.
+            On the 50 test scans, with offsets per BMI group, their
+            residual SD is 2.8 mm at 0.25 and 1.4-1.6 mm anywhere from 0.37
+            to 0.57 (the lowest section within such a deviation is the last
+            one above the shoulders: 34-101 mm below the minimum section),
+            and the neck-forward bodies' mean -0.1 to -2.3 mm there against
+            +3.9 at 0.25.
         parameter_min_gain: a parameter value replaces the one the landmarks
             were found with only where it lowers the held-out squared error of
             the landmarks it moves by at least this fraction.
+        back_neck_max_deviation: a point set holding the back neck point takes
+            no girth deviation above this (the side neck points alone may).
+            Further down, the section of a heavy neck whose girth grows
+            slowly lies far below the cervicale: on the 50 test scans,
+            calibrated without the body under test, the one fold without the
+            heavy body leaning its neck forward chose 29 % (its held-out error
+            6 % below 17 %'s), which put that body's back neck at -16 mm
+            (-8 at 17 %); with every body, 17 % is clearly best (230 against
+            413-439 mm^2 summed at 25-29 %).
         second_grouping_min_gain: after a landmark's best grouping, a second
             one (offsets added to the first's, as the study corrects by BMI for
             some points and by posture for others) is kept only where it lowers
@@ -85,8 +101,10 @@ class CalibrationParams:
     min_group_n: int = 3
     max_p: float = 0.05
     min_offset_mm: float = 1.0
-    deviation_grid: tuple[float, ...] = (0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25)
+    deviation_grid: tuple[float, ...] = (0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25,
+                                          0.29, 0.33, 0.37, 0.41, 0.45, 0.49)
     parameter_min_gain: float = 0.1
+    back_neck_max_deviation: float = 0.25
     second_grouping_min_gain: float = 0.25
     groupings: tuple[str, ...] = GROUPINGS
     tune_together: bool = False
@@ -102,6 +120,9 @@ class CalibrationParams:
             raise ParameterError(f"deviation_grid needs distinct values, got {self.deviation_grid}")
         if any(not 0 < v < 1 for v in self.deviation_grid):
             raise ParameterError(f"deviation_grid values must be in (0, 1), got {self.deviation_grid}")
+        if not min(self.deviation_grid) <= self.back_neck_max_deviation:
+            raise ParameterError(f"back_neck_max_deviation must be at least the smallest deviation_grid value, "
+                                 f"got {self.back_neck_max_deviation}")
         if not 0 <= self.parameter_min_gain < 1:
             raise ParameterError(f"parameter_min_gain must be in [0, 1), got {self.parameter_min_gain}")
         if not 0 <= self.second_grouping_min_gain <= 1:
@@ -301,6 +322,8 @@ def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], param
     base = _held_out_error(samples, [s.measured for s in samples], moved, params)
     if not math.isfinite(base) or base == 0.0:
         return None
+    if par == "neck.girth_deviation" and "back_neck" in moved:  # see CalibrationParams.back_neck_max_deviation
+        values = {v for v in values if v <= params.back_neck_max_deviation + 1e-12}
     best_v, best_e = None, math.inf
     for v in sorted(values):
         e = _held_out_error(samples, [s.variants[par][v] for s in samples], moved, params)

@@ -345,6 +345,28 @@ def test_back_and_side_neck_points_get_a_girth_deviation_each():
     assert len(joint) == 1 and joint[0].value == 0.21 and len(joint[0].landmarks) == 3
 
 
+def test_the_back_neck_keeps_to_its_deviation_limit_and_the_side_necks_do_not():
+    """Heights found best at 41 % for every neck point: the side neck points
+    take it, the back neck the best value up to back_neck_max_deviation."""
+    rng = np.random.default_rng(7)
+    grid = (0.09, 0.17, 0.25, 0.41)
+    samples = []
+    for i in range(12):
+        ref = {k: 1360.0 + rng.normal(0, 20) for k in ("back_neck", "side_neck_left", "side_neck_right")}
+        sd = {0.09: 9.0, 0.17: 6.0, 0.25: 3.0, 0.41: 0.3}
+        var = {v: {k: ref[k] + rng.normal(0, sd[v]) for k in ref} for v in grid}
+        samples.append(Sample(f"s{i}", {"bmi": "normal"}, dict(var[0.09]), ref, {"neck.girth_deviation": var}))
+    par = {r.landmarks: r.value for r in calibrate(samples).rules if r.parameter is not None}
+    assert par == {("back_neck",): 0.25, ("side_neck_left", "side_neck_right"): 0.41}
+    free = CalibrationParams(back_neck_max_deviation=0.45)
+    assert {r.value for r in calibrate(samples, params=free).rules if r.parameter is not None} == {0.41}
+    # tuned together, the limit holds for the side neck points too
+    joint = CalibrationParams(tune_together=True)
+    assert [r.value for r in calibrate(samples, params=joint).rules if r.parameter is not None] == [0.25]
+    with pytest.raises(ParameterError):
+        CalibrationParams(back_neck_max_deviation=0.01)
+
+
 def test_a_profile_with_a_deviation_per_point_set_moves_each_set(average_path):
     from landmarks.corrections import CorrectionRule, Profile
     from landmarks.neck import deviation_sweep

@@ -48,7 +48,7 @@ def test_the_anny_profile_keeps_points_on_the_body_and_measurements_whole(sample
     for path in sample_paths:
         scan = prepare_scan(path)
         res = find_landmarks(scan, profile="anny")
-        # the side neck points (the 25 % rule moves them out over the shoulders, the
+        # the side neck points (their deviation rule moves them out over the shoulders, the
         # offsets lift them) are back on the body; points an offset moved inside stay there
         d = _off_surface(scan, [res.landmarks[k].position for k in ("side_neck_left", "side_neck_right")])
         assert d.max() < 1.5, path.name
