@@ -173,10 +173,19 @@ class ArmscyeParams:
             study's horizontal lines do (on the test bodies that puts the back
             fold 7.5 mm low on bodies leaning forward, 4 mm high leaning back).
         fold_back_line_upright_slope: dy/dz of that part of the centre back on
-            an upright body (it slopes forward going up: -0.13, about 7 deg,
-            the value that centres the back folds of the generated test bodies).
+            an upright body (0.21: there, just below the shoulder blades, the
+            back runs backward going up; the value that centres the back folds
+            of the generated test bodies, +0.8 and +0.4 mm on the 50 scans).
         fold_back_line_span_mm: (from, to) depth below the axilla of the stack
             sections whose back-most points near the centre line give that slope.
+            Close below the armpit it follows the lean of the upper back, which
+            the armscye leans with: on the 35 clean test bodies the slope over
+            50-200 mm is 0.07 / 0.16 / 0.25 leaning forward / upright / leaning
+            back (SD 0.01-0.04), over 100-300 mm (the lower back) -0.19 / -0.16
+            / -0.11 (SD 0.04-0.06).  Calibrated without the body under test,
+            the back folds of the bodies leaning forward went from -3.9 and
+            -4.1 mm to within +-4 mm, and no group's mean difference of any
+            point lies outside +-4 mm any more.
         fold_back_line_half_width_mm: those points lie within this distance of
             the mid-sagittal plane (not an arm's back where the arms touch).
         fold_back_line_min_sections: fewer such sections give no slope (the
@@ -246,8 +255,8 @@ class ArmscyeParams:
     fold_mode: str = "ends"
     fold_confirm_steps: int = 2
     fold_back_reference: str = "back_line"
-    fold_back_line_upright_slope: float = -0.13
-    fold_back_line_span_mm: tuple[float, float] = (100.0, 300.0)
+    fold_back_line_upright_slope: float = 0.21
+    fold_back_line_span_mm: tuple[float, float] = (50.0, 200.0)
     fold_back_line_half_width_mm: float = 50.0
     fold_back_line_min_sections: int = 3
     crease_radius_mm: float = 40.0

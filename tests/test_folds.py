@@ -144,14 +144,15 @@ def test_the_upright_slope_moves_the_back_fold_of_a_scan(average_path):
 
     scan = prepare_scan(average_path)
     z = {}
-    for ref in (-0.3, -0.13, 0.0):
+    for ref in (0.0, 0.21, 0.4):
         res = find_landmarks(scan, LandmarkParams().with_overrides({"armscye.fold_back_line_upright_slope": ref}))
         z[ref] = res.landmarks["back_axilla_fold_left"].position[2]
         assert not res.landmarks["back_axilla_fold_left"].warnings
         # the front fold does not depend on it
         assert res.landmarks["front_axilla_fold_left"].position == find_landmarks(scan).landmarks[
             "front_axilla_fold_left"].position
-    # an upright slope steeper than the body's reads as leaning backward: the fold settles lower
-    assert z[-0.3] < z[-0.13] < z[0.0]
+    # the smaller the upright slope, the more the body's own back reads as
+    # running backward going up (leaning back): the fold settles lower
+    assert z[0.0] < z[0.21] < z[0.4]
     with pytest.raises(ParameterError):
         ArmscyeParams(fold_back_line_half_width_mm=0.0)
