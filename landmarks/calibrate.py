@@ -94,8 +94,9 @@ class CalibrationParams:
             points), each chosen on its own held-out error.  On the 50 test
             scans, calibrated without the body under test, the back neck took
             17 % instead of the joint 25 % and its SD fell from 2.9 to 2.4 mm
-            (heavy group 5.1 -> 3.9, neck forward 8.5 -> 4.1); the side neck
-            points kept 25 %.
+            (heavy group 5.1 -> 3.9, neck forward 8.5 -> 4.1), and the side
+            neck points 41 %.  Tuned together, the set holds the back neck, so
+            ``back_neck_max_deviation`` bounds all three.
     """
 
     min_group_n: int = 3
@@ -120,9 +121,8 @@ class CalibrationParams:
             raise ParameterError(f"deviation_grid needs distinct values, got {self.deviation_grid}")
         if any(not 0 < v < 1 for v in self.deviation_grid):
             raise ParameterError(f"deviation_grid values must be in (0, 1), got {self.deviation_grid}")
-        if not min(self.deviation_grid) <= self.back_neck_max_deviation:
-            raise ParameterError(f"back_neck_max_deviation must be at least the smallest deviation_grid value, "
-                                 f"got {self.back_neck_max_deviation}")
+        if not self.back_neck_max_deviation > 0:  # also NaN
+            raise ParameterError(f"back_neck_max_deviation must be positive, got {self.back_neck_max_deviation}")
         if not 0 <= self.parameter_min_gain < 1:
             raise ParameterError(f"parameter_min_gain must be in [0, 1), got {self.parameter_min_gain}")
         if not 0 <= self.second_grouping_min_gain <= 1:
@@ -240,7 +240,8 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         for dependent in tuned_sets(par, params):
             # chosen on the set's points with references, applied to every
             # point of the set (both side neck points stay on one neck line)
-            chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params)
+            chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params,
+                                   capped=par == "neck.girth_deviation" and "back_neck" in dependent)
             if chosen is None:
                 continue
             rules.append(CorrectionRule("all", "all", dependent, None, par, chosen))
@@ -313,16 +314,19 @@ def _held_out_error(samples: list[Sample], heights: list[dict], moved: tuple[str
     return total
 
 
-def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], params: CalibrationParams) -> float | None:
+def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], params: CalibrationParams,
+                  capped: bool = False) -> float | None:
     """The value of ``par`` that every sample has heights for and that predicts
-    held-out bodies best, when it beats the heights found (None otherwise)."""
+    held-out bodies best, when it beats the heights found (None otherwise);
+    ``capped``: at most ``params.back_neck_max_deviation`` (a set holding the
+    back neck, whether or not its heights are among ``moved``)."""
     if not moved or len(samples) < params.min_group_n or not all(par in s.variants for s in samples):
         return None
     values = set.intersection(*(set(s.variants[par]) for s in samples))
     base = _held_out_error(samples, [s.measured for s in samples], moved, params)
     if not math.isfinite(base) or base == 0.0:
         return None
-    if par == "neck.girth_deviation" and "back_neck" in moved:  # see CalibrationParams.back_neck_max_deviation
+    if capped:  # the set holds the back neck: CalibrationParams.back_neck_max_deviation
         values = {v for v in values if v <= params.back_neck_max_deviation + 1e-12}
     best_v, best_e = None, math.inf
     for v in sorted(values):

@@ -172,10 +172,12 @@ class ArmscyeParams:
             measured as if it stood upright; "vertical": in world y, as the
             study's horizontal lines do (on the test bodies that puts the back
             fold 7.5 mm low on bodies leaning forward, 4 mm high leaning back).
-        fold_back_line_upright_slope: dy/dz of that part of the centre back on
-            an upright body (0.21: there, just below the shoulder blades, the
-            back runs backward going up; the value that centres the back folds
-            of the generated test bodies, +0.8 and +0.4 mm on the 50 scans).
+        fold_back_line_upright_slope: the dy/dz of that part of the centre back
+            read as no lean (there, just below the shoulder blades, the back
+            runs backward going up).  Not the upright bodies' own slope (0.16
+            on the test bodies, below) but the constant that centres the back
+            folds of the generated test bodies: +0.8 and +0.4 mm on the 50
+            scans at 0.21.
         fold_back_line_span_mm: (from, to) depth below the axilla of the stack
             sections whose back-most points near the centre line give that slope.
             Close below the armpit it follows the lean of the upper back, which

@@ -360,11 +360,22 @@ def test_the_back_neck_keeps_to_its_deviation_limit_and_the_side_necks_do_not():
     assert par == {("back_neck",): 0.25, ("side_neck_left", "side_neck_right"): 0.41}
     free = CalibrationParams(back_neck_max_deviation=0.45)
     assert {r.value for r in calibrate(samples, params=free).rules if r.parameter is not None} == {0.41}
-    # tuned together, the limit holds for the side neck points too
+    # tuned together, the limit holds for the side neck points too, also where
+    # the set's value is chosen on the side neck points alone
     joint = CalibrationParams(tune_together=True)
     assert [r.value for r in calibrate(samples, params=joint).rules if r.parameter is not None] == [0.25]
-    with pytest.raises(ParameterError):
-        CalibrationParams(back_neck_max_deviation=0.01)
+    sides = calibrate(samples, ["side_neck_left", "side_neck_right"], joint)
+    assert [(len(r.landmarks), r.value) for r in sides.rules if r.parameter is not None] == [(3, 0.25)]
+    # a grid wholly above the limit tunes the side neck points only
+    high = [Sample(s.name, s.groups, s.measured, s.reference,
+                   {"neck.girth_deviation": {v: s.variants["neck.girth_deviation"][v] for v in (0.41,)}})
+            for s in samples]
+    par = {r.landmarks: r.value for r in calibrate(high, params=CalibrationParams(deviation_grid=(0.41,))).rules
+           if r.parameter is not None}
+    assert par == {("side_neck_left", "side_neck_right"): 0.41}
+    for bad in (0.0, float("nan")):
+        with pytest.raises(ParameterError):
+            CalibrationParams(back_neck_max_deviation=bad)
 
 
 def test_a_profile_with_a_deviation_per_point_set_moves_each_set(average_path):
