@@ -138,6 +138,24 @@ def test_back_line_slope_is_the_centre_back_slope():
         ArmscyeParams(fold_back_line_span_mm=(300.0, 100.0))
 
 
+def test_the_lean_is_read_close_below_the_armpit():
+    """A back that leans one way up to 210 mm below the armpit and another
+    further down (the upper and the lower back): the default span reads the
+    upper back's slope, the lower back's 100-300 mm span a mix."""
+    from landmarks.armscye import back_line_slope
+    from surfacing.sections import Loop
+
+    stack = _Stack(0.0)
+    th = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    z_axilla, z_knee = 1250.0, 1040.0
+    for sec, z in zip(stack.stack, stack.heights):
+        dy = 0.25 * (z - z_knee) if z >= z_knee else -0.15 * (z - z_knee)
+        sec.torso = Loop(np.column_stack([150 * np.cos(th), 100 * np.sin(th) + dy]), label="torso")
+    assert back_line_slope(stack, z_axilla, ArmscyeParams()) == pytest.approx(0.25, abs=1e-6)
+    lower = back_line_slope(stack, z_axilla, ArmscyeParams(fold_back_line_span_mm=(100.0, 300.0)))
+    assert lower < 0.2
+
+
 def test_the_upright_slope_moves_the_back_fold_of_a_scan(average_path):
     from landmarks import LandmarkParams, find_landmarks
     from surfacing import prepare_scan
