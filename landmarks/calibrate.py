@@ -33,7 +33,7 @@ from scipy import stats
 from surfacing import ParameterError
 
 from .corrections import FACTORS, CorrectionRule, Profile
-from .neck import DEVIATION_LANDMARKS, deviation_sweep
+from .neck import DEVIATION_SETS, deviation_sweep
 from .paramfile import toml_value as q
 
 #: Groupings a landmark's offsets may follow by default ("all": one offset for
@@ -154,8 +154,20 @@ class Sample:
 #: side neck points are found on one neck line), unless
 #: ``CalibrationParams.tune_together`` asks for one value for all of them.
 TUNABLE: dict[str, tuple[tuple[str, ...], ...]] = {
-    "neck.girth_deviation": (("back_neck",), ("side_neck_left", "side_neck_right")),
+    "neck.girth_deviation": DEVIATION_SETS,
 }
+
+
+#: Bounds on a tunable parameter: a point set holding one of these landmarks
+#: takes no value above the :class:`CalibrationParams` field named here.
+VALUE_LIMITS: dict[str, dict[str, str]] = {
+    "neck.girth_deviation": {"back_neck": "back_neck_max_deviation"},
+}
+
+
+def value_limit(par: str, points: tuple[str, ...], params: CalibrationParams) -> float:
+    """The largest value of ``par`` the point set ``points`` may take (:data:`VALUE_LIMITS`)."""
+    return min((getattr(params, f) for k, f in VALUE_LIMITS.get(par, {}).items() if k in points), default=math.inf)
 
 
 def tunable_points(par: str) -> tuple[str, ...]:
@@ -241,7 +253,7 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
             # chosen on the set's points with references, applied to every
             # point of the set (both side neck points stay on one neck line)
             chosen = _choose_value(samples, par, tuple(k for k in dependent if k in ids), params,
-                                   capped=par == "neck.girth_deviation" and "back_neck" in dependent)
+                                   value_limit(par, dependent, params))
             if chosen is None:
                 continue
             rules.append(CorrectionRule("all", "all", dependent, None, par, chosen))
@@ -315,19 +327,17 @@ def _held_out_error(samples: list[Sample], heights: list[dict], moved: tuple[str
 
 
 def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], params: CalibrationParams,
-                  capped: bool = False) -> float | None:
-    """The value of ``par`` that every sample has heights for and that predicts
-    held-out bodies best, when it beats the heights found (None otherwise);
-    ``capped``: at most ``params.back_neck_max_deviation`` (a set holding the
-    back neck, whether or not its heights are among ``moved``)."""
+                  limit: float = math.inf) -> float | None:
+    """The value of ``par``, at most ``limit``, that every sample has heights
+    for and that predicts held-out bodies best, when it beats the heights
+    found (None otherwise)."""
     if not moved or len(samples) < params.min_group_n or not all(par in s.variants for s in samples):
         return None
     values = set.intersection(*(set(s.variants[par]) for s in samples))
     base = _held_out_error(samples, [s.measured for s in samples], moved, params)
     if not math.isfinite(base) or base == 0.0:
         return None
-    if capped:  # the set holds the back neck: CalibrationParams.back_neck_max_deviation
-        values = {v for v in values if v <= params.back_neck_max_deviation + 1e-12}
+    values = {v for v in values if v <= limit + 1e-12}
     best_v, best_e = None, math.inf
     for v in sorted(values):
         e = _held_out_error(samples, [s.variants[par][v] for s in samples], moved, params)

@@ -326,8 +326,11 @@ def _on_surface(body: Body, pl: Plane, pts: np.ndarray, p: NeckParams, min_girth
     return cut if lo * min_girth <= cut.girth <= hi * min_girth else None
 
 
-#: The landmarks that the girth deviation (step 3) moves.
-DEVIATION_LANDMARKS = ("back_neck", "side_neck_left", "side_neck_right")
+#: The point sets that the girth deviation (step 3) moves: the back neck
+#: point, and the two side neck points, found together on one neck line.
+DEVIATION_SETS = (("back_neck",), ("side_neck_left", "side_neck_right"))
+#: The landmarks that the girth deviation moves.
+DEVIATION_LANDMARKS = tuple(k for s in DEVIATION_SETS for k in s)
 
 
 def deviation_sweep(body: Body, p: NeckParams, values, tol: float = ConfidenceParams.flat_tolerance_mm,

@@ -17,6 +17,7 @@ import numpy as np
 
 from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
                                  scan_variants, tunable_points, tuned_sets)
+from landmarks.params import NeckParams
 from landmarks.results import LANDMARK_IDS
 from landmarks.validate import UNIT_MM, read_table
 from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
@@ -134,8 +135,6 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     prof = calibrate(samples, cols, params, name or Path(out).stem,
                      description or f"calibrated on {len(samples)} subjects against {Path(reference).name}")
     write_text(out, profile_to_toml(prof))
-    from landmarks import NeckParams
-
     found_with = f"{NeckParams().girth_deviation:.0%}"
     par = [r for r in prof.rules if r.parameter is not None]
     if par:

@@ -322,18 +322,24 @@ def test_a_second_grouping_adds_to_the_first():
         CalibrationParams(second_grouping_min_gain=1.5)
 
 
-def test_back_and_side_neck_points_get_a_girth_deviation_each():
-    """The back neck predicted best by one deviation, the side neck points by
-    another: each set gets its own rule by default, one compromise together."""
-    rng = np.random.default_rng(5)
+def _neck_samples(seed, grid, sd):
+    """Twelve bodies' back and side neck heights found with each girth
+    deviation of ``grid``: the reference plus noise of SD ``sd(value, landmark)``
+    (measured: the heights at 9 %)."""
+    rng = np.random.default_rng(seed)
     samples = []
     for i in range(12):
         ref = {k: 1360.0 + rng.normal(0, 20) for k in ("back_neck", "side_neck_left", "side_neck_right")}
-        var = {}
-        for v in (0.09, 0.13, 0.17, 0.21):
-            good = {"back_neck": 0.13, "side_neck_left": 0.21, "side_neck_right": 0.21}
-            var[v] = {k: ref[k] + rng.normal(0, 0.3 if v == good[k] else 8.0) for k in ref}
+        var = {v: {k: ref[k] + rng.normal(0, sd(v, k)) for k in ref} for v in grid}
         samples.append(Sample(f"s{i}", {"bmi": "normal"}, dict(var[0.09]), ref, {"neck.girth_deviation": var}))
+    return samples
+
+
+def test_back_and_side_neck_points_get_a_girth_deviation_each():
+    """The back neck predicted best by one deviation, the side neck points by
+    another: each set gets its own rule by default, one compromise together."""
+    good = {"back_neck": 0.13, "side_neck_left": 0.21, "side_neck_right": 0.21}
+    samples = _neck_samples(5, (0.09, 0.13, 0.17, 0.21), lambda v, k: 0.3 if v == good[k] else 8.0)
     par = {r.landmarks: r.value for r in calibrate(samples).rules if r.parameter is not None}
     assert par == {("back_neck",): 0.13, ("side_neck_left", "side_neck_right"): 0.21}
     for s in samples[:3]:
@@ -348,14 +354,8 @@ def test_back_and_side_neck_points_get_a_girth_deviation_each():
 def test_the_back_neck_keeps_to_its_deviation_limit_and_the_side_necks_do_not():
     """Heights found best at 41 % for every neck point: the side neck points
     take it, the back neck the best value up to back_neck_max_deviation."""
-    rng = np.random.default_rng(7)
-    grid = (0.09, 0.17, 0.25, 0.41)
-    samples = []
-    for i in range(12):
-        ref = {k: 1360.0 + rng.normal(0, 20) for k in ("back_neck", "side_neck_left", "side_neck_right")}
-        sd = {0.09: 9.0, 0.17: 6.0, 0.25: 3.0, 0.41: 0.3}
-        var = {v: {k: ref[k] + rng.normal(0, sd[v]) for k in ref} for v in grid}
-        samples.append(Sample(f"s{i}", {"bmi": "normal"}, dict(var[0.09]), ref, {"neck.girth_deviation": var}))
+    sd = {0.09: 9.0, 0.17: 6.0, 0.25: 3.0, 0.41: 0.3}
+    samples = _neck_samples(7, tuple(sd), lambda v, k: sd[v])
     par = {r.landmarks: r.value for r in calibrate(samples).rules if r.parameter is not None}
     assert par == {("back_neck",): 0.25, ("side_neck_left", "side_neck_right"): 0.41}
     free = CalibrationParams(back_neck_max_deviation=0.45)
