@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks
-from landmarks.validate import compare
-from scanblock.pipeline import method_setup
+from scanblock.validation import compare
+from scanblock.options import method_setup
 from surfacing import ScanError, prepare_scan
 
 TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights

@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from accuracy import truth_heights  # noqa: E402
 
 from landmarks.results import LANDMARK_IDS  # noqa: E402
-from scanblock.calibration import run_calibrate  # noqa: E402
+from scanblock.tuning import run_calibrate  # noqa: E402
 
 DESCRIPTION = ("Calibrated on {n} generated anny bodies (BMI groups, neck, shoulder and upper-body postures, "
                "arms touching) against vertex-defined anatomical landmarks: for scans without reference data of "

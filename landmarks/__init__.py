@@ -3,7 +3,10 @@ and group corrections, found on the B-spline section curves of :mod:`surfacing`.
 
 Each landmark is a small function beside the study's definition it implements
 (:mod:`.neck`, :mod:`.armscye`, :mod:`.waist`, :mod:`.bust`, :mod:`.back`);
-every number of the method is a field of :class:`LandmarkParams`.
+every number of the method is a field of :class:`LandmarkParams`.  The
+measurements are the sub-package :mod:`.measurements`; calibration profiles
+are :mod:`.corrections` and :mod:`.calibrate`; the body surfaces and their CAD
+document are :mod:`.body_cad`.
 """
 
 from .body import Body
@@ -20,9 +23,19 @@ from .params import (
     WaistParams,
     parse_assignments,
 )
-from .measure import MeasurementSet, measure
-from .measurements import CATALOGUE, ISO_TOLERANCE_MM, MEASUREMENT_SCHEMA, Measurement, MeasurementDef
-from .pipeline import LandmarkResult, find_landmarks
+from .body_cad import BodySurfaceParams, body_surfaces, cad_document
+from .finder import LandmarkResult, find_landmarks
+from .measurements import (
+    CATALOGUE,
+    ISO_TOLERANCE_MM,
+    MEASUREMENT_SCHEMA,
+    Measurement,
+    MeasurementDef,
+    MeasurementSet,
+    Missing,
+    Taken,
+    measure,
+)
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
 
 __all__ = [
@@ -31,5 +44,5 @@ __all__ = [
     "ArmscyeParams", "BackParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
     "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
-    "parse_assignments",
+    "parse_assignments", "BodySurfaceParams", "Missing", "Taken", "body_surfaces", "cad_document",
 ]

@@ -32,6 +32,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from surfacing.errors import ScanblockError
+
 from .geometry import P, Path, Segment, point_along, smooth_through, unit
 from .part import Dart, Notch, Part
 
@@ -64,7 +66,7 @@ GRAIN_AT = {"back": 0.35, "front": 0.5}
 LABEL_AT = {"back": (0.4, 0.55), "front": (0.5, 0.5)}
 
 
-class BlockError(ValueError):
+class BlockError(ScanblockError, ValueError):
     """The measurements cannot make a block (missing or contradictory)."""
 
 

@@ -28,7 +28,7 @@ def piece_faces(block: Block) -> list:
     return faces
 
 
-def write_step(block: Block, path: str | os.PathLike) -> None:
+def write_block_step(block: Block, path: str | os.PathLike) -> None:
     """Write the pieces as one STEP file (millimetres)."""
     from build123d import Compound, export_step
 

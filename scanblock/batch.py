@@ -15,17 +15,25 @@ shared file system.
 
 from __future__ import annotations
 
+import contextlib
+import csv
 import glob
+import io
 import json
 import os
 import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from surfacing import ParameterError
+from landmarks import CATALOGUE
+from patterns import BlockError, BlockOptions, draft_block
+from surfacing import ParameterError, ScanblockError
 
+from .files import freesewing_set, seamly2d_text, write_block_files
 from .output import atomic_write, write_json, write_text
+from .run import run_measure
 
 #: File extensions a folder given as input is searched for.
 SCAN_EXTENSIONS = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".xyz", ".csv", ".txt")
@@ -56,22 +64,16 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
     """
     t0 = time.perf_counter()
     try:
-        from landmarks.measurement_files import to_freesewing, to_seamly2d
-
-        from .pipeline import run_measure
-
         with _one_thread():  # one scan, one core: parallelism is across scans
             res, ms = run_measure(path, units=options.units, up=options.up, facing=options.facing,
                                   config=options.config, overrides=list(options.overrides), profile=options.profile)
             files, warn = _block_files(ms, Path(path).stem, options.block_formats)
         return {"source": str(path), "status": "ok", "error": "", "seconds": time.perf_counter() - t0,
                 "landmarks": res.to_dict(), "measurements": ms.to_dict(), "measurements_csv": ms.to_csv(),
-                "seamly2d": to_seamly2d(ms), "freesewing": to_freesewing(ms), "block_files": files,
+                "seamly2d": seamly2d_text(ms), "freesewing": freesewing_set(ms), "block_files": files,
                 "warnings": warn}
     except Exception as exc:  # noqa: BLE001 -- one bad scan must never stop the batch
-        from surfacing import ScanError
-
-        msg = " ".join(str(exc).split()) if isinstance(exc, ScanError) else f"{type(exc).__name__}: {exc}"
+        msg = " ".join(str(exc).split()) if isinstance(exc, ScanblockError) else f"{type(exc).__name__}: {exc}"
         return {"source": str(path), "status": "error", "error": msg, "seconds": time.perf_counter() - t0}
 
 
@@ -80,11 +82,6 @@ def _block_files(ms, subject: str, formats: tuple[str, ...]) -> tuple[dict[str, 
     batch process); a block that cannot be drafted is a warning, not a failure."""
     if not formats:
         return {}, []
-    import tempfile
-
-    from patterns import BlockError, BlockOptions, draft_block
-
-    from .blocks import write_block_files
 
     try:
         block = draft_block(ms.flat(), BlockOptions(), subject)
@@ -195,8 +192,6 @@ def _row(name: str, source: str, status: str, meas: dict | None, ids: list[str])
 
 def aggregate_csv(rows: list[dict], ids: list[str]) -> str:
     """One row per scan: name, source, status, shape factors, groups, measurements."""
-    import csv
-    import io
 
     buf = io.StringIO()
     cols = ["name", "source", "status", *SHAPE_COLUMNS, *ids]
@@ -226,7 +221,6 @@ def _one_thread():
 
         return threadpool_limits(1)
     except ImportError:  # pragma: no cover
-        import contextlib
 
         return contextlib.nullcontext()
 
@@ -283,7 +277,6 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
     Returns:
         The summary; ``OUT/summary.json`` and ``OUT/measurements.csv`` are written.
     """
-    from landmarks import CATALOGUE
 
     paths, bad = expand_inputs(list(inputs))
     if not paths and not bad:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from surfacing import FitParams, ScanError, SectionParams
+from surfacing import FitParams, ScanblockError, SectionParams
 
 from . import __version__
 
@@ -43,7 +43,7 @@ def _landmark_kwargs(args) -> dict:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from landmarks.validate import DEFAULT_TOLERANCE_MM
+    from .validation import DEFAULT_TOLERANCE_MM
 
     ap = argparse.ArgumentParser(
         prog="scanblock",
@@ -178,7 +178,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _cmd_sections(args) -> int:
-    from .pipeline import run_sections, write_sections
+    from .sections import run_sections, write_sections
 
     res = run_sections(args.scan, units=args.units, up=args.up, facing=args.facing,
                        sections=SectionParams(spacing_mm=args.spacing),
@@ -193,9 +193,9 @@ def _cmd_sections(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    from .blocks import run_all
+    from .run import run
 
-    files, warnings = run_all(args.scan, args.out, args.seam_allowance, picture=not args.no_picture,
+    files, warnings = run(args.scan, args.out, args.seam_allowance, picture=not args.no_picture,
                               **_landmark_kwargs(args))
     for f in files:
         print(f"wrote {f}")
@@ -205,7 +205,9 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_block(args) -> int:
-    from .blocks import block_options, parse_formats, run_block
+    from .files import parse_formats
+    from .options import block_options
+    from .run import run_block
 
     formats = parse_formats(args.format)
     opts = block_options(args.option)
@@ -221,8 +223,8 @@ def _cmd_block(args) -> int:
 def _cmd_landmarks(args) -> int:
     import json
 
-    from .pipeline import run_landmarks
     from .output import write_json, write_text
+    from .run import run_landmarks
 
     res = run_landmarks(args.scan, **_landmark_kwargs(args))
     data = res.to_dict()
@@ -241,7 +243,7 @@ def _cmd_landmarks(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from .report import run_report
+    from .run import run_report
 
     for f in run_report(args.scan, args.out, **_landmark_kwargs(args)):
         print(f"wrote {f}")
@@ -249,8 +251,8 @@ def _cmd_report(args) -> int:
 
 
 def _cmd_export(args) -> int:
-    from .cadfiles import parse_cad_formats, write_cad_files
-    from .pipeline import run_landmarks
+    from .files import parse_cad_formats, write_cad_files
+    from .run import run_landmarks
 
     formats = parse_cad_formats(args.format)
     res = run_landmarks(args.scan, **_landmark_kwargs(args))
@@ -262,17 +264,16 @@ def _cmd_export(args) -> int:
 def _cmd_measure(args) -> int:
     import json
 
-    from landmarks.measurement_files import to_freesewing, to_seamly2d
-
+    from .files import freesewing_set, seamly2d_text
     from .output import write_json, write_text
-    from .pipeline import run_measure
+    from .run import run_measure
 
     res, ms = run_measure(args.scan, **_landmark_kwargs(args))
     data = ms.to_dict()
     data["landmarks"] = res.to_dict()
     outputs = [(args.json, lambda f: write_json(f, data)), (args.csv, lambda f: write_text(f, ms.to_csv())),
-               (args.seamly2d, lambda f: write_text(f, to_seamly2d(ms))),
-               (args.freesewing, lambda f: write_json(f, to_freesewing(ms)))]
+               (args.seamly2d, lambda f: write_text(f, seamly2d_text(ms))),
+               (args.freesewing, lambda f: write_json(f, freesewing_set(ms)))]
     if not any(f for f, _ in outputs):
         print(json.dumps(data, indent=1))
         return 0
@@ -286,8 +287,8 @@ def _cmd_measure(args) -> int:
 
 def _cmd_batch(args) -> int:
     from .batch import BatchOptions, run_batch
-    from .blocks import parse_formats
-    from .pipeline import method_setup
+    from .files import parse_formats
+    from .options import method_setup
 
     fmts = () if args.block_format.strip().lower() == "none" else tuple(parse_formats(args.block_format))
     opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile, fmts)
@@ -327,7 +328,7 @@ def _cmd_validate(args) -> int:
 def _cmd_calibrate(args) -> int:
     from landmarks.calibrate import CalibrationParams
 
-    from .calibration import run_calibrate
+    from .tuning import run_calibrate
 
     md = run_calibrate(args.inputs, args.reference, args.out, args.id_column, args.units, args.name,
                        CalibrationParams(min_group_n=args.min_group, max_p=args.max_p, tune_together=args.tune_together,
@@ -372,7 +373,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return _COMMANDS[args.command](args)
-    except ScanError as exc:
+    except ScanblockError as exc:
         msg = " ".join(str(exc).split())
         print(f"scanblock: error: {msg}", file=sys.stderr)
         return 2

@@ -2,13 +2,15 @@
 
 Loading and cleaning scans, units and the canonical body frame, planar
 sections, periodic and open B-spline fits, curvature analysis, and exact
-conversion of the curves to geomdl and OpenCascade/build123d.
+conversion of the curves and surfaces to geomdl, OpenCascade/build123d and
+Rhino, and CAD documents written as STEP, IGES or .3dm (:mod:`.exchange`).
 """
 
 from .cleaning import CleaningParams, CleaningReport
 from .curves import ClosedCurve, OpenCurve
 from .errors import (
     CorruptScanError,
+    ScanblockError,
     EmptyScanError,
     NotAPersonError,
     ParameterError,
@@ -18,7 +20,14 @@ from .errors import (
 )
 from .fitting import FitParams, estimate_noise
 from .frame import Frame, FrameParams, UNIT_SCALE, detect_frame
-from .interop import (
+from .exchange import (
+    CadCurve,
+    CadDocument,
+    CadMesh,
+    CadPoint,
+    CadSurface,
+    WRITERS,
+    write_cad,
     to_build123d,
     to_build123d_face,
     to_cadquery,
@@ -55,5 +64,6 @@ __all__ = [
     "prepare_scan", "slab_points", "slice_mesh", "to_build123d", "to_geomdl",
     "to_occ_curve", "to_occ_edge", "BSplineSurface", "SurfaceParams", "loft", "surface_between",
     "to_build123d_face", "to_cadquery", "to_occ_face", "to_occ_surface",
-    "ReconstructParams", "mesh_from_cloud",
+    "ReconstructParams", "mesh_from_cloud", "ScanblockError", "CadCurve", "CadDocument", "CadMesh",
+    "CadPoint", "CadSurface", "WRITERS", "write_cad",
 ]

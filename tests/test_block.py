@@ -196,7 +196,7 @@ def test_step_faces_read_back_with_the_same_areas(blocks, tmp_path):
     from OCP.TopExp import TopExp_Explorer
     from OCP.TopoDS import TopoDS
 
-    from patterns import write_step
+    from patterns import write_block_step as write_step
 
     b = blocks["female_thin"]
     f = tmp_path / "block.step"

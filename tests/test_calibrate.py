@@ -247,7 +247,7 @@ def test_held_out_error_from_group_sums_equals_refitting_without_each_body():
 
 
 def test_calibration_inputs_split_scans_from_landmark_files(tmp_path, sample_paths):
-    from scanblock.calibration import calibration_inputs
+    from scanblock.tuning import calibration_inputs
 
     scans = tmp_path / "scans"
     (scans / "sub").mkdir(parents=True)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from landmarks import find_landmarks, measure
-from landmarks.measurement_files import to_freesewing
+from scanblock.files import freesewing_set as to_freesewing
 from surfacing import prepare_scan
 
 NODE_DIR = Path(__file__).parent / "node"

@@ -11,8 +11,10 @@ import trimesh
 from scipy.spatial import ConvexHull
 
 from landmarks import CATALOGUE, ISO_TOLERANCE_MM, find_landmarks, measure
-from landmarks.measurement_files import to_freesewing, to_seamly2d
-from landmarks.paths import arc_between
+from scanblock.files import freesewing_set as to_freesewing
+from patterns import to_seamly2d
+from landmarks import CATALOGUE
+from landmarks.measurements.paths import arc_between
 from surfacing import ClosedCurve, Plane, SectionCurve, prepare_scan
 
 
@@ -134,7 +136,7 @@ def test_seamly2d_file_reads_back(measured, tmp_path):
     from lxml import etree
 
     _, ms = measured["female_average"]
-    text = to_seamly2d(ms, given_name="Ada")
+    text = to_seamly2d(ms.flat(), CATALOGUE, ms.source, given_name="Ada")
     root = etree.fromstring(text.encode())
     assert root.tag == "smis"
     assert [c.tag for c in root] == ["version", "read-only", "notes", "unit", "pm_system", "personal",

@@ -6,7 +6,7 @@ import trimesh
 
 from landmarks import find_landmarks
 from landmarks.corrections import CorrectionRule, Profile
-from landmarks.measure import measure
+from landmarks import measure
 from landmarks.params import CorrectionParams, LandmarkParams
 from surfacing import ParameterError, prepare_scan
 

@@ -6,7 +6,7 @@ import trimesh
 
 from shapes import ellipse_perimeter, elliptic_cylinder
 from surfacing import ClosedCurve, OpenCurve, Plane, SectionParams, close_chains, slice_mesh
-from surfacing.interop import to_geomdl, to_occ_curve
+from surfacing.exchange import to_geomdl, to_occ_curve
 
 
 def test_stack_matches_trimesh_section():

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from landmarks import find_landmarks
-from landmarks.cad import body_surfaces, export_items, landmark_layer, write_3dm, write_iges, write_step
+from landmarks.body_cad import body_surfaces, cad_document, landmark_layer
+from surfacing.exchange import write_3dm, write_iges, write_step
 from surfacing import prepare_scan
 from surfacing.surface import SurfaceParams, loft
 
@@ -105,15 +106,17 @@ def test_step_names_points_curves_and_surfaces(average, tmp_path):
     from OCP.TopoDS import TopoDS
 
     r, surfs = average
-    items = export_items(r, surfs)
+    doc = cad_document(r, surfs)
     f = tmp_path / "body.step"
-    write_step(items, f)
+    write_step(doc, f)
     shapes = _xcaf_read(f)
-    for lid, p in items["points"].items():
+    for pt in doc.points:
+        lid, p = pt.name, pt.xyz
         exp = TopExp_Explorer(shapes[lid][0], TopAbs_VERTEX)
         v = BRep_Tool.Pnt_s(TopoDS.Vertex_s(exp.Current()))
         assert np.allclose([v.X(), v.Y(), v.Z()], p, rtol=1e-6, atol=1e-9), lid
-    for name, (curve, pl) in items["curves"].items():
+    for cc in doc.curves:
+        name, curve, pl = cc.name, cc.curve, cc.placement
         sh = shapes[name][0]
         exp = TopExp_Explorer(sh, TopAbs_EDGE)
         c = _curve_of(exp.Current())
@@ -121,7 +124,8 @@ def test_step_names_points_curves_and_surfaces(average, tmp_path):
         for q in pts:
             d = GeomAPI_ProjectPointOnCurve(gp_Pnt(*map(float, q)), c).LowerDistance()
             assert d < 1e-6, (name, d)
-    for name, s in items["surfaces"].items():
+    for cs in doc.surfaces:
+        name, s = cs.name, cs.surface
         exp = TopExp_Explorer(shapes[name][0], TopAbs_FACE)
         srf = BRep_Tool.Surface_s(TopoDS.Face_s(exp.Current()))
         rng = np.random.default_rng(0)
@@ -139,9 +143,9 @@ def test_iges_reads_back(average, tmp_path):
     from OCP.TopoDS import TopoDS
 
     r, surfs = average
-    items = export_items(r, surfs, section_every_mm=0)
+    doc = cad_document(r, surfs, section_every_mm=0)
     f = tmp_path / "body.igs"
-    write_iges(items, f)
+    write_iges(doc, f)
     rd = IGESControl_Reader()
     rd.ReadFile(str(f))
     rd.TransferRoots()
@@ -151,15 +155,15 @@ def test_iges_reads_back(average, tmp_path):
     while exp.More():
         faces.append(BRep_Tool.Surface_s(TopoDS.Face_s(exp.Current())))
         exp.Next()
-    assert len(faces) == len(items["surfaces"])
+    assert len(faces) == len(doc.surfaces)
     n_edges = 0
     exp = TopExp_Explorer(shape, TopAbs_EDGE)
     while exp.More():
         n_edges += 1
         exp.Next()
-    assert n_edges >= len(items["curves"])
+    assert n_edges >= len(doc.curves)
     rng = np.random.default_rng(1)
-    for s in items["surfaces"].values():
+    for s in (cs.surface for cs in doc.surfaces):
         for q in s(rng.random(20), rng.random(20)):
             d = min(GeomAPI_ProjectPointOnSurf(gp_Pnt(*map(float, q)), f_).LowerDistance() if
                     GeomAPI_ProjectPointOnSurf(gp_Pnt(*map(float, q)), f_).NbPoints() else 1e9 for f_ in faces)
@@ -170,26 +174,29 @@ def test_3dm_layers_names_units_and_exact_geometry(average, tmp_path):
     import rhino3dm
 
     r, surfs = average
-    items = export_items(r, surfs, frame="scan")
+    doc = cad_document(r, surfs, frame="scan", with_scan=True)
     f = tmp_path / "body.3dm"
-    write_3dm(items, f, units=r.scan.frame.units, scan_mesh=(r.scan.vertices, r.scan.faces))
+    write_3dm(doc, f)
     m = rhino3dm.File3dm.Read(str(f))
     layers = {i: m.Layers[i].Name for i in range(len(m.Layers))}
     assert set(layers.values()) >= {"neck", "shoulder", "axilla", "waist", "bust", "back", "curves", "sections",
                                     "surfaces", "scan"}
     assert m.Settings.ModelUnitSystem == rhino3dm.UnitSystem.Millimeters
     objs = {o.Attributes.Name: o for o in m.Objects}
-    for lid, p in items["points"].items():
+    for pt in doc.points:
+        lid, p = pt.name, pt.xyz
         o = objs[lid]
         assert layers[o.Attributes.LayerIndex] == landmark_layer(lid)
         q = o.Geometry.Location
         assert np.allclose([q.X, q.Y, q.Z], p, rtol=1e-6)
     t = np.linspace(0, 1, 40, endpoint=False)
-    for name, (curve, pl) in items["curves"].items():
+    for cc in doc.curves:
+        name, curve, pl = cc.name, cc.curve, cc.placement
         g = objs[name].Geometry
         got = np.array([[g.PointAt(float(x)).X, g.PointAt(float(x)).Y, g.PointAt(float(x)).Z] for x in t])
         assert np.abs(got - pl.to_world(curve(t))).max() < 1e-6, name
-    for name, s in items["surfaces"].items():
+    for cs in doc.surfaces:
+        name, s = cs.name, cs.surface
         g = objs[name].Geometry
         rng = np.random.default_rng(2)
         u, v = rng.random(30), rng.random(30)
@@ -200,7 +207,7 @@ def test_3dm_layers_names_units_and_exact_geometry(average, tmp_path):
 
 
 def test_build123d_shapes_for_scripting(average):
-    from surfacing.interop import to_build123d, to_build123d_face
+    from surfacing.exchange import to_build123d, to_build123d_face
 
     r, surfs = average
     face = to_build123d_face(surfs["torso"])

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from landmarks.validate import read_table, validate
+from scanblock.validation import read_table, validate
 
 
 def _write(path, ids, cols, arr, groups=None):

@@ -19,10 +19,11 @@ from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calib
                                  scan_variants, tunable_points, tuned_sets)
 from landmarks.params import NeckParams
 from landmarks.results import LANDMARK_IDS
-from landmarks.validate import UNIT_MM, read_table
-from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
+from landmarks import find_landmarks
+from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError, prepare_scan
 
 from .output import write_text
+from .validation import UNIT_MM, read_table
 
 #: Files taken as scans (CSV and TXT point clouds are not: a CSV is more likely a table).
 SCAN_SUFFIXES = tuple("." + f for f in MESH_FORMATS + ("xyz", "pts"))
@@ -66,8 +67,6 @@ def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample 
     when its stem is no reference ID).  The scan is landmarked as
     ``scanblock landmarks`` does with its defaults: units, up and facing
     detected, default method parameters, no profile."""
-    from landmarks import find_landmarks
-    from surfacing import prepare_scan
 
     if path.stem not in ids:
         return None

@@ -86,7 +86,7 @@ img{max-width:100%}.svg{max-width:100%;overflow:auto;border:1px solid #ddd}"""
 
 def scene(result, sections_every: int = 10, max_points: int = MAX_VIEW_POINTS) -> dict:
     """The 3D view's data: scan points (subsampled), curves, landmarks."""
-    from .report_plots import CURVE_COLOURS
+    from .pictures import CURVE_COLOURS
 
     v = result.scan.vertices
     step = max(1, int(np.ceil(len(v) / max_points)))

@@ -79,7 +79,7 @@ def write_pictures(result, block, out: Path) -> list[Path]:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from .output import atomic_write
+    from ..output import atomic_write
 
     files = []
     fig = Figure(figsize=(15, 9), dpi=110)

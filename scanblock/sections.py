@@ -1,4 +1,5 @@
-"""The pipeline: scan file in, result objects and files out."""
+"""``scanblock sections``: the torso section curves of a scan, and their files
+(sections.json, sections.csv, sections.png)."""
 
 from __future__ import annotations
 
@@ -13,8 +14,6 @@ from surfacing import FitParams, Scan, SectionCurve, SectionParams, body_section
 
 from .output import atomic_write, write_json, write_text
 
-#: Body weights accepted for the BMI (kg).
-WEIGHT_RANGE_KG = (20.0, 300.0)
 #: Version of the JSON files written by scanblock.
 SCHEMA_VERSION = "0.1"
 
@@ -79,52 +78,6 @@ def sections_of(result) -> SectionsResult:
     body = result.body
     curves = [c for c in (body.torso(i) for i in range(len(body.stack))) if c is not None]
     return SectionsResult(result.scan, curves, {})
-
-
-def method_setup(config: str | None = None, overrides=(), profile: str = "none"):
-    """The method parameters (defaults, a TOML file, ``group.name=value``
-    overrides) and the correction profile; bad ones raise ParameterError."""
-    from landmarks import LandmarkParams, load_profile, parse_assignments
-
-    params = LandmarkParams.from_toml(config) if config else LandmarkParams()
-    if overrides:
-        params = params.with_overrides(parse_assignments(list(overrides)))
-    return params, load_profile(profile)
-
-
-def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | None = None,
-                  facing: str | None = None, config: str | None = None, overrides: list[str] = (),
-                  profile: str = "none", weight_kg: float | None = None):
-    """Load a scan and find its landmarks (:func:`landmarks.find_landmarks`).
-
-    Raises:
-        surfacing.ScanError subclasses on user errors (bad parameters included).
-    """
-    from landmarks import find_landmarks
-    from surfacing import ParameterError
-
-    params, prof = method_setup(config, overrides, profile)
-    lo, hi = WEIGHT_RANGE_KG
-    if weight_kg is not None and not lo <= weight_kg <= hi:
-        raise ParameterError(f"weight must be between {lo:g} and {hi:g} kg, got {weight_kg}")
-    scan = prepare_scan(path, units=units, up=up, facing=facing)
-    return find_landmarks(scan, params, prof, weight_kg)
-
-
-def run_measure(path: str | os.PathLike, **kwargs):
-    """Load a scan, find its landmarks and take its measurements.
-
-    Args:
-        path: the scan file.
-        **kwargs: as for :func:`run_landmarks`.
-
-    Returns:
-        (LandmarkResult, MeasurementSet)
-    """
-    from landmarks import measure
-
-    res = run_landmarks(path, **kwargs)
-    return res, measure(res)
 
 
 def sections_csv(result: SectionsResult) -> str:

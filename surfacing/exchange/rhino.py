@@ -10,16 +10,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .curves import ClosedCurve, OpenCurve
-from .fitting import periodic_coefficients, periodic_knots
-from .interop import _ctrl3d
+from ..curves import ClosedCurve, OpenCurve
+from ..fitting import periodic_coefficients, periodic_knots
+from .occ import world_control_points
 
 
 def to_rhino_curve(curve: ClosedCurve | OpenCurve, plane=None):
     """The curve as a ``rhino3dm.NurbsCurve`` (3D; 2D curves lie in ``plane``)."""
     import rhino3dm
 
-    pts = _ctrl3d(curve, plane)
+    pts = world_control_points(curve, plane)
     if isinstance(curve, ClosedCurve):
         pts = periodic_coefficients(pts)
         knots = periodic_knots(len(curve.ctrl))[1:-1]

@@ -18,13 +18,10 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
-from .measurements import CATALOGUE, FUNCTIONS, MEASUREMENT_SCHEMA, Measurement, Missing
-from .params import MeasureParams
+from .catalogue import CATALOGUE, FUNCTIONS, MEASUREMENT_SCHEMA, Measurement, Missing
+from ..params import MeasureParams
 from .paths import surface_arc
-from .pipeline import LandmarkResult
-
-# Importing the definitions registers them; they live in their own module.
-from . import measure_block, measure_defs  # noqa: F401,E402  (registration side effect)
+from ..finder import LandmarkResult
 
 
 @dataclass

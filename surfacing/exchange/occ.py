@@ -8,13 +8,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from .curves import ClosedCurve, OpenCurve
-from .fitting import periodic_coefficients, periodic_knots
+from ..curves import ClosedCurve, OpenCurve
+from ..fitting import periodic_coefficients, periodic_knots
 
 _OCC_PERIODIC_SHIFT = 3  # scipy's first span uses c[-3..0]; OCCT starts at its pole 1
 
 
-def _ctrl3d(curve: ClosedCurve | OpenCurve, plane=None) -> np.ndarray:
+def world_control_points(curve: ClosedCurve | OpenCurve, plane=None) -> np.ndarray:
+    """A curve's control points in 3D.
+
+    Args:
+        curve: a fitted curve, 2D (in ``plane``) or 3D.
+        plane: anything with ``to_world((n, 2)) -> (n, 3)``; None for a 3D
+            curve, or a 2D one on z = 0.
+
+    Returns:
+        (k, 3) float: the control points.
+    """
     c = np.asarray(curve.ctrl, dtype=float)
     if plane is not None:
         return plane.to_world(c)
@@ -29,7 +39,7 @@ def to_geomdl(curve: ClosedCurve | OpenCurve, plane=None):
     with its first three control points repeated."""
     from geomdl import BSpline as GBSpline
 
-    pts = _ctrl3d(curve, plane)
+    pts = world_control_points(curve, plane)
     g = GBSpline.Curve(normalize_kv=False)
     g.degree = 3
     if isinstance(curve, ClosedCurve):
@@ -48,7 +58,7 @@ def to_occ_curve(curve: ClosedCurve | OpenCurve, plane=None):
     from OCP.TColgp import TColgp_Array1OfPnt
     from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
 
-    pts = _ctrl3d(curve, plane)
+    pts = world_control_points(curve, plane)
     if isinstance(curve, ClosedCurve):
         pts = np.roll(pts, _OCC_PERIODIC_SHIFT, axis=0)
         k = len(pts)

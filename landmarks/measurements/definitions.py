@@ -12,10 +12,10 @@ import numpy as np
 
 from surfacing import Plane
 
-from .body import hull_edges, points_at
-from .measurements import Missing, measurement
+from ..body import hull_edges, points_at
+from .catalogue import Missing, measurement
 from .paths import arc_between, nearest_loop_curve
-from .shape import centre_back_length
+from ..shape import centre_back_length
 
 UP, FRONT, BACK = (0.0, 0.0, 1.0), (0.0, -1.0, 0.0), (0.0, 1.0, 0.0)
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
+from surfacing.errors import ScanblockError
+
 #: Version of the measurement JSON schema.
 MEASUREMENT_SCHEMA = "scanblock.measurements/0.1"
 
@@ -97,7 +99,26 @@ class Measurement:
         return out
 
 
-class Missing(Exception):
+@dataclass(frozen=True)
+class Taken:
+    """What a measurement function returns: the value and how it was taken.
+
+    Attributes:
+        value: mm (deg for angles).
+        method: how it was taken, in a few words.
+        landmarks: the landmark IDs it was taken from.
+        sides: left and right values of a bilateral measurement.
+        warnings: anything a user should know.
+    """
+
+    value: float
+    method: str
+    landmarks: tuple[str, ...] = ()
+    sides: dict = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+
+
+class Missing(ScanblockError, LookupError):
     """Raised by a measurement function that cannot take its measurement."""
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
-from .body import Body
+from ..body import Body
 
 
 @dataclass(frozen=True)

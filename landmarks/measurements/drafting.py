@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .body import points_at
-from .measurements import Missing, measurement
-from .paths import arc_between
+from ..body import points_at
+from .catalogue import Missing, measurement
+from .paths import arc_between, nearest_loop_curve
 
 FRONT, BACK = (0.0, -1.0, 0.0), (0.0, 1.0, 0.0)
 
@@ -151,7 +151,6 @@ def bust_dart_angle(ctx):
     angle at the bust point); a flat pattern needs a dart of this angle there."""
     from surfacing import Plane
 
-    from .paths import nearest_loop_curve
 
     w = float(ctx.p("back_waist")[2])
 

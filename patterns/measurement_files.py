@@ -1,14 +1,25 @@
 """Measurement files for pattern software: Seamly2D individual measurements
 (``.smis``, format 0.3.4, read by Seamly2D and Valentina as ``.vit`` too) and
-FreeSewing measurement sets (JSON, mm; ``shoulderSlope`` in degrees)."""
+FreeSewing measurement sets (JSON, mm; ``shoulderSlope`` in degrees).
+
+Both take a plain ``{id: value}`` mapping and a catalogue that names each ID
+in Seamly2D's and FreeSewing's vocabularies (:data:`landmarks.CATALOGUE`
+fits), so they know nothing of scans.
+"""
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import Mapping, Protocol
 
-from .measure import MeasurementSet
-from .measurements import CATALOGUE
+
+class MeasurementNames(Protocol):
+    """What the writers need to know of a measurement ID."""
+
+    seamly2d: str | None
+    freesewing: str | None
+    definition: str
 
 #: Seamly2D individual measurement format version written.
 SEAMLY2D_FORMAT = "0.3.4"
@@ -16,13 +27,15 @@ SEAMLY2D_FORMAT = "0.3.4"
 SEAMLY2D_NO_SYSTEM = "998"
 
 
-def to_seamly2d(ms: MeasurementSet, given_name: str = "", family_name: str = "",
-                gender: str = "female") -> str:
+def to_seamly2d(values: Mapping[str, float | None], catalogue: Mapping[str, MeasurementNames], source: str = "",
+                given_name: str = "", family_name: str = "", gender: str = "female") -> str:
     """The measurements with a Seamly2D name as a Seamly2D individual
     measurement file (XML text, millimetres).
 
     Args:
-        ms: the measurements of one scan.
+        values: ``{id: value}`` (None: not measured), in file order.
+        catalogue: the names and definition of every ID.
+        source: where the measurements come from (written in the notes).
         given_name, family_name: written in the file's personal section.
         gender: "female", "male" or "unknown".
 
@@ -34,7 +47,7 @@ def to_seamly2d(ms: MeasurementSet, given_name: str = "", family_name: str = "",
     root = ET.Element("smis")
     ET.SubElement(root, "version").text = SEAMLY2D_FORMAT
     ET.SubElement(root, "read-only").text = "false"
-    ET.SubElement(root, "notes").text = f"Measured by scanblock from {ms.source}"
+    ET.SubElement(root, "notes").text = f"Measured by scanblock from {source}"
     ET.SubElement(root, "unit").text = "mm"
     ET.SubElement(root, "pm_system").text = SEAMLY2D_NO_SYSTEM
     pers = ET.SubElement(root, "personal")
@@ -45,34 +58,43 @@ def to_seamly2d(ms: MeasurementSet, given_name: str = "", family_name: str = "",
     ET.SubElement(pers, "email").text = ""
     body = ET.SubElement(root, "body-measurements")
     seen = set()
-    for mid, m in ms.measurements.items():
-        name = CATALOGUE[mid].seamly2d
-        if name is None or m.value is None or name in seen:
+    for mid, value in values.items():
+        name = catalogue[mid].seamly2d
+        if name is None or value is None or name in seen:
             continue
         seen.add(name)
-        ET.SubElement(body, "m", {"name": name, "value": f"{m.value:.1f}",
-                                  "description": f"scanblock {mid}: {CATALOGUE[mid].definition}"})
+        ET.SubElement(body, "m", {"name": name, "value": f"{value:.1f}",
+                                  "description": f"scanblock {mid}: {catalogue[mid].definition}"})
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def to_freesewing(ms: MeasurementSet, name: str = "") -> dict:
+def to_freesewing(values: Mapping[str, float | None], catalogue: Mapping[str, MeasurementNames], source: str = "",
+                  name: str = "") -> dict:
     """The measurements with a FreeSewing name as a FreeSewing measurement set:
     ``{"name", "units", "measurements": {name: mm}}`` (angles in degrees).
 
-    Missing measurements are left out; ``notes`` lists them.
+    Args:
+        values: ``{id: value}`` (None: not measured).
+        catalogue: the names of every ID.
+        source: where the measurements come from (notes; the default name).
+        name: the set's name (default: the source's file stem).
+
+    Returns:
+        The set, JSON-ready; missing measurements are left out and listed in
+        ``notes``.
     """
     meas, missing = {}, []
-    for mid, m in ms.measurements.items():
-        fs = CATALOGUE[mid].freesewing
+    for mid, value in values.items():
+        fs = catalogue[mid].freesewing
         if fs is None:
             continue
-        if m.value is None:
+        if value is None:
             missing.append(fs)
         else:
-            meas[fs] = round(float(m.value), 1)
-    notes = f"Measured by scanblock from {ms.source}"
+            meas[fs] = round(float(value), 1)
+    notes = f"Measured by scanblock from {source}"
     if missing:
         notes += "; not measured: " + ", ".join(missing)
-    return {"name": name or Path(ms.source).stem, "type": "measurementsSet", "units": "metric",
+    return {"name": name or Path(source).stem, "type": "measurementsSet", "units": "metric",
             "about": "Contains measurements in mm as well as metadata", "notes": notes, "measurements": meas}

@@ -1,0 +1,136 @@
+"""The files of one scan's results: the bodice block in every pattern format,
+the body as CAD files, and the measurement files for pattern software.
+Each file is written atomically (:mod:`.output`)."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import asdict
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from landmarks import CATALOGUE, LandmarkResult, MeasurementSet, body_surfaces, cad_document
+from patterns import (
+    Block,
+    to_freesewing,
+    to_seamly2d,
+    to_svg,
+    write_aama,
+    write_block_step,
+    write_pdf,
+    write_pdf_tiled,
+    write_plain,
+)
+from surfacing import WRITERS, BSplineSurface, ParameterError
+
+from .options import parse_choices
+from .output import atomic_write, write_json, write_text
+
+#: Block format -> the files it writes, each with its writer(block, path, seam_allowance_mm).
+BLOCK_FORMATS: dict[str, dict[str, Callable[[Block, str, float], None]]] = {
+    "dxf": {"block_aama.dxf": write_aama, "block.dxf": write_plain},
+    "step": {"block.step": lambda block, f, sa: write_block_step(block, f)},
+    "svg": {"block.svg": lambda block, f, sa: Path(f).write_text(to_svg(block, sa), encoding="utf-8")},
+    "pdf": {"block.pdf": write_pdf, "block_a4.pdf": write_pdf_tiled},
+}
+#: CAD format of ``scanblock export`` -> its file name (the CAD writers are :data:`surfacing.WRITERS`).
+CAD_FILES = {"step": "body.step", "iges": "body.igs", "3dm": "body.3dm", "json": "landmarks.json",
+             "csv": "landmarks.csv"}
+
+
+def parse_formats(text: str) -> list[str]:
+    """Block formats: ``"dxf,svg"`` -> ["dxf", "svg"]."""
+    return parse_choices(text, BLOCK_FORMATS)
+
+
+def parse_cad_formats(text: str) -> list[str]:
+    """CAD formats: ``"step,3dm"`` -> ["step", "3dm"]."""
+    return parse_choices(text, CAD_FILES)
+
+
+def write_block_files(block: Block, out: str | os.PathLike, formats: list[str],
+                      seam_allowance_mm: float = 0.0) -> list[Path]:
+    """Write the block in the given formats (each file atomically) and block.json."""
+    d = Path(out)
+    files = []
+    for fmt in formats:
+        for name, writer in BLOCK_FORMATS[fmt].items():
+            atomic_write(d / name, lambda f, writer=writer: writer(block, f, seam_allowance_mm))
+            files.append(d / name)
+    write_json(d / "block.json", block_to_dict(block, seam_allowance_mm))
+    files.append(d / "block.json")
+    return files
+
+
+def block_to_dict(block: Block, seam_allowance_mm: float = 0.0) -> dict:
+    """The block's pieces (named points, dart, notch and edge lengths) and checks, JSON-ready."""
+    def clean(v):
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, (np.floating, float)):
+            return float(v)
+        return v
+
+    parts = {}
+    for p in block.parts:
+        parts[p.name] = {
+            "points_mm": {k: [float(v[0]), float(v[1])] for k, v in p.points.items()},
+            "edges_mm": {k: e.length for k, e in p.edges.items()},
+            "darts": {dd.name: {"intake_mm": dd.intake, "length_mm": dd.length, "angle_deg": dd.angle_deg}
+                      for dd in p.darts},
+            "notches": [n.name for n in p.notches], "quantity": p.quantity, "on_fold": p.on_fold,
+            "area_mm2": p.area, "measurements": list(p.measurements)}
+    return {"schema": "scanblock.block/0.1", "subject": block.subject, "seam_allowance_mm": seam_allowance_mm,
+            "options": asdict(block.options), "measurements": block.measurements, "parts": parts,
+            "checks": clean(block.checks), "warnings": list(block.warnings)}
+
+
+def write_cad_files(result: LandmarkResult, out: str | os.PathLike, formats: list[str], frame: str = "canonical",
+                    with_scan: bool = False, surfaces: dict[str, BSplineSurface] | None = None) -> list[Path]:
+    """Write the chosen CAD files of a landmark result (and surfaces.json); returns the paths."""
+    if frame not in ("canonical", "scan"):
+        raise ParameterError("--frame must be canonical or scan")
+    d = Path(out)
+    need_geometry = any(f in WRITERS for f in formats)
+    surfs = surfaces if surfaces is not None else (body_surfaces(result) if need_geometry else {})
+    doc = cad_document(result, surfs, frame, with_scan=with_scan) if need_geometry else None
+    files = []
+    for fmt in formats:
+        f = d / CAD_FILES[fmt]
+        if fmt in WRITERS:
+            atomic_write(f, lambda tmp, fmt=fmt: WRITERS[fmt][1](doc, tmp))
+        elif fmt == "json":
+            write_json(f, result.to_dict())
+        else:
+            write_text(f, result.to_csv())
+        files.append(f)
+    if surfs:
+        write_json(d / "surfaces.json", {k: {"label": s.label, "z_range_mm": list(s.z_range),
+                                             "control_points": list(s.ctrl.shape[:2]),
+                                             "bridged_sections": s.bridged_sections,
+                                             "deviation_mm": s.deviation} for k, s in surfs.items()})
+        files.append(d / "surfaces.json")
+    return files
+
+
+def seamly2d_text(ms: MeasurementSet) -> str:
+    """The measurements as a Seamly2D individual measurement file (text)."""
+    return to_seamly2d(ms.flat(), CATALOGUE, ms.source)
+
+
+def freesewing_set(ms: MeasurementSet) -> dict:
+    """The measurements as a FreeSewing measurement set (JSON-ready)."""
+    return to_freesewing(ms.flat(), CATALOGUE, ms.source)
+
+
+def write_measurement_files(ms: MeasurementSet, out: str | os.PathLike, subject: str) -> list[Path]:
+    """measurements.json, measurements.csv, SUBJECT.smis and freesewing.json in ``out``."""
+    d = Path(out)
+    files = [d / "measurements.json", d / "measurements.csv", d / f"{subject}.smis", d / "freesewing.json"]
+    write_json(files[0], ms.to_dict())
+    write_text(files[1], ms.to_csv())
+    write_text(files[2], seamly2d_text(ms))
+    write_json(files[3], freesewing_set(ms))
+    return files

@@ -1,0 +1,128 @@
+"""The jobs of the ``scanblock`` commands: scan file in, results and files out.
+
+:func:`run` is the main job (``scanblock run``): sections, landmarks,
+measurements, the bodice block, the CAD files and the report of one scan, in
+one folder.  The others are its stages on their own.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from landmarks import LandmarkResult, MeasurementSet, find_landmarks, measure
+from patterns import Block, BlockError, BlockOptions, draft_block
+from surfacing import ParameterError, prepare_scan
+
+from .files import write_block_files, write_cad_files, write_measurement_files, BLOCK_FORMATS
+from .options import check_seam_allowance, check_weight, measurement_values, method_setup
+from .output import write_json, write_text
+from .report import write_report
+from .sections import sections_of, write_sections
+
+
+def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | None = None,
+                  facing: str | None = None, config: str | None = None, overrides: list[str] = (),
+                  profile: str = "none", weight_kg: float | None = None) -> LandmarkResult:
+    """Load a scan and find its landmarks (:func:`landmarks.find_landmarks`).
+
+    Args:
+        path: the scan file.
+        units, up, facing: the scan's units and axes (None: detected).
+        config: a TOML file of method parameters.
+        overrides: ``group.name=value`` parameter overrides.
+        profile: the correction profile (none, study, anny or a TOML file).
+        weight_kg: body weight for the BMI (None: from the scan volume).
+
+    Raises:
+        surfacing.ScanblockError subclasses on user errors (bad parameters included).
+    """
+    params, prof = method_setup(config, overrides, profile)
+    check_weight(weight_kg)
+    scan = prepare_scan(path, units=units, up=up, facing=facing)
+    return find_landmarks(scan, params, prof, weight_kg)
+
+
+def run_measure(path: str | os.PathLike, **kwargs) -> tuple[LandmarkResult, MeasurementSet]:
+    """Load a scan, find its landmarks and take its measurements.
+
+    Args:
+        path: the scan file.
+        **kwargs: as for :func:`run_landmarks`.
+    """
+    res = run_landmarks(path, **kwargs)
+    return res, measure(res)
+
+
+def draft_or_warn(ms: MeasurementSet, subject: str) -> tuple[Block | None, list[str]]:
+    """(block, warnings): the default block, or None and why it cannot be drafted."""
+    try:
+        return draft_block(ms.flat(), BlockOptions(), subject), []
+    except BlockError as exc:
+        return None, [f"no bodice block: {exc}"]
+
+
+def run_block(source: str, out: str | os.PathLike, formats: list[str], seam_allowance_mm: float = 0.0,
+              options: BlockOptions | None = None, **scan_kwargs) -> tuple[Block, list[Path]]:
+    """Draft the block from a scan (landmarks and measurements first) or from a
+    ``scanblock measure`` JSON file, and write it.  Returns (block, files)."""
+    check_seam_allowance(seam_allowance_mm)
+    if str(source).lower().endswith(".json"):
+        values, subject = measurement_values(source)
+    else:
+        _, ms = run_measure(source, **scan_kwargs)
+        values, subject = ms.flat(), Path(source).stem
+    try:
+        block = draft_block(values, options or BlockOptions(), subject)
+    except BlockError as exc:
+        raise ParameterError(f"{source}: {exc}") from None
+    return block, write_block_files(block, out, formats, seam_allowance_mm)
+
+
+def run_report(scan: str | os.PathLike, out: str | os.PathLike, **kwargs) -> list[Path]:
+    """Landmarks, measurements and block of a scan, drawn: views.png,
+    closeups.png, block.png and report.html in ``out``.
+
+    Args:
+        scan: the scan file.
+        out: output folder.
+        **kwargs: as for :func:`run_landmarks`.
+    """
+    res, ms = run_measure(scan, **kwargs)
+    block, warnings = draft_or_warn(ms, Path(scan).stem)
+    return write_report(res, ms, block, warnings, out)
+
+
+def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: float = 0.0, picture: bool = True,
+        **scan_kwargs) -> tuple[list[Path], list[str]]:
+    """The whole job: sections, landmarks, measurements (JSON, CSV, Seamly2D,
+    FreeSewing), the block in every format, the CAD files and the report.
+
+    A block that cannot be drafted (a landmark the block needs is missing, as on
+    some point clouds) is left out with a warning; everything else is written.
+
+    Args:
+        scan: the scan file.
+        out: output folder.
+        seam_allowance_mm: around the block pieces (0: net).
+        picture: write sections.png.
+        **scan_kwargs: as for :func:`run_landmarks`.
+
+    Returns:
+        (files written, warnings)
+    """
+    check_seam_allowance(seam_allowance_mm)
+    d = Path(out)
+    subject = Path(scan).stem
+    res, ms = run_measure(scan, **scan_kwargs)
+    block, warnings = draft_or_warn(ms, subject)
+    files = write_sections(sections_of(res), d, picture=picture)
+    write_json(d / "landmarks.json", res.to_dict())
+    write_text(d / "landmarks.csv", res.to_csv())
+    files += [d / "landmarks.json", d / "landmarks.csv"]
+    files += write_measurement_files(ms, d, subject)
+    if block is not None:
+        files += write_block_files(block, d, list(BLOCK_FORMATS), seam_allowance_mm)
+    files += write_cad_files(res, d, ["step", "iges", "3dm"])
+    files += write_report(res, ms, block, warnings, d)
+    return files, warnings

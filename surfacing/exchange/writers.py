@@ -1,0 +1,191 @@
+"""Writers of a :class:`~.document.CadDocument`: STEP, IGES and Rhino .3dm,
+in one registry (:data:`WRITERS`), each called as ``writer(doc, path)``.
+
+STEP and IGES go through OpenCascade, .3dm through rhino3dm; each is
+imported only when its file is written.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ..errors import ParameterError
+from .document import CadDocument
+
+
+def _shapes(doc: CadDocument):
+    """build123d shapes with labels: vertices, edges, faces."""
+    from build123d import Edge, Face, Vertex
+
+    from .occ import to_occ_edge, to_occ_face
+
+    verts = []
+    for p in doc.points:
+        v = Vertex(*map(float, p.xyz))
+        v.label = p.name
+        verts.append(v)
+    edges = []
+    for c in doc.curves:
+        e = Edge(to_occ_edge(c.curve, c.placement))
+        e.label = c.name
+        edges.append(e)
+    faces = []
+    for s in doc.surfaces:
+        f = Face(to_occ_face(s.surface))
+        f.label = s.name
+        faces.append(f)
+    return verts, edges, faces
+
+
+def _quiet_occt() -> None:
+    """Keep OpenCascade's transfer statistics off standard output."""
+    from OCP.Message import Message
+
+    m = Message.DefaultMessenger_s()
+    printers = m.Printers()
+    for i in range(printers.Length(), 0, -1):
+        m.RemovePrinter(printers.Value(i))
+
+
+def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
+    """STEP (AP214) through the OpenCascade document framework.
+
+    The points become named free vertices (STEP keeps vertices only as free
+    shapes); the curves and surfaces become the assemblies "curves" (named
+    B-spline edges) and "surfaces" (named B-spline faces) under one assembly
+    named ``doc.name``.
+
+    Args:
+        doc: what to write.
+        path: the file to write.
+    """
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_AsIs
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.TopLoc import TopLoc_Location
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+    _quiet_occt()
+    verts, edges, faces = _shapes(doc)
+    ocaf = TDocStd_Document(TCollection_ExtendedString("XmlOcaf"))
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(ocaf.Main())
+
+    def named(label, text: str):
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(text))
+        return label
+
+    for v in verts:  # vertices are kept only as free shapes, not as assembly components
+        named(tool.AddShape(v.wrapped, False), v.label)
+    top = named(tool.NewShape(), doc.name)
+    for group, shapes in (("curves", edges), ("surfaces", faces)):
+        if not shapes:
+            continue
+        g = named(tool.NewShape(), group)
+        for sh in shapes:
+            part = named(tool.AddShape(sh.wrapped, False), sh.label)
+            tool.AddComponent(g, part, TopLoc_Location())
+        tool.AddComponent(top, g, TopLoc_Location())
+    tool.UpdateAssemblies()
+    w = STEPCAFControl_Writer()
+    w.SetNameMode(True)
+    if not w.Transfer(ocaf, STEPControl_AsIs) or w.Write(str(path)) != IFSelect_RetDone:
+        raise OSError(f"could not write STEP file {path}")
+
+
+def write_iges(doc: CadDocument, path: str | os.PathLike) -> None:
+    """IGES 5.3 (millimetres, B-rep mode) of the points, edges and faces.
+
+    IGES keeps no names here; use STEP or .3dm where names matter.
+    """
+    from OCP.IGESControl import IGESControl_Controller, IGESControl_Writer
+
+    _quiet_occt()
+    IGESControl_Controller.Init_s()
+    verts, edges, faces = _shapes(doc)
+    w = IGESControl_Writer("MM", 1)  # BRep mode
+    for s in (*verts, *edges, *faces):
+        w.AddShape(s.wrapped)
+    w.ComputeModel()
+    if not w.Write(str(path)):
+        raise OSError(f"could not write IGES file {path}")
+
+
+def write_3dm(doc: CadDocument, path: str | os.PathLike) -> None:
+    """Rhino .3dm (version 7): named points, NURBS curves and surfaces and
+    meshes on their layers, the model units set to ``doc.units``."""
+    import rhino3dm
+
+    from .rhino import to_rhino_curve, to_rhino_surface
+
+    model = rhino3dm.File3dm()
+    model.Settings.ModelUnitSystem = {"mm": rhino3dm.UnitSystem.Millimeters, "cm": rhino3dm.UnitSystem.Centimeters,
+                                      "m": rhino3dm.UnitSystem.Meters, "in": rhino3dm.UnitSystem.Inches}[doc.units]
+    layers: dict[str, int] = {}
+
+    def layer(name: str) -> int:
+        if name not in layers:
+            lay = rhino3dm.Layer()
+            lay.Name = name
+            layers[name] = model.Layers.Add(lay)
+        return layers[name]
+
+    def attributes(name: str, layer_name: str):
+        a = rhino3dm.ObjectAttributes()
+        a.Name, a.LayerIndex = name, layer(layer_name)
+        return a
+
+    for name in doc.layers:
+        layer(name)
+    for p in doc.points:
+        model.Objects.AddPoint(rhino3dm.Point3d(*map(float, p.xyz)), attributes(p.name, p.layer))
+    for c in doc.curves:
+        model.Objects.AddCurve(to_rhino_curve(c.curve, c.placement), attributes(c.name, c.layer))
+    for s in doc.surfaces:
+        model.Objects.AddSurface(to_rhino_surface(s.surface), attributes(s.name, s.layer))
+    for mesh in doc.meshes:
+        m = rhino3dm.Mesh()
+        for v in np.asarray(mesh.vertices, dtype=float):
+            m.Vertices.Add(float(v[0]), float(v[1]), float(v[2]))
+        for f in np.asarray(mesh.faces, dtype=int):
+            m.Faces.AddFace(int(f[0]), int(f[1]), int(f[2]))
+        model.Objects.AddMesh(m, attributes(mesh.name, mesh.layer))
+    if not model.Write(str(path), 7):
+        raise OSError(f"could not write 3dm file {path}")
+
+
+#: Format name -> (file suffix, writer(doc, path)).
+WRITERS: dict[str, tuple[str, Callable[[CadDocument, str | os.PathLike], None]]] = {
+    "step": (".step", write_step),
+    "iges": (".igs", write_iges),
+    "3dm": (".3dm", write_3dm),
+}
+
+
+def write_cad(doc: CadDocument, path: str | os.PathLike, fmt: str | None = None) -> None:
+    """Write ``doc`` in ``fmt`` (default: from the file suffix).
+
+    Args:
+        doc: what to write.
+        path: the file to write.
+        fmt: a key of :data:`WRITERS`; None takes it from ``path``'s suffix
+            (.step/.stp, .igs/.iges, .3dm).
+
+    Raises:
+        ParameterError: an unknown format.
+    """
+    if fmt is None:
+        suffix = Path(path).suffix.lower()
+        fmt = {".stp": "step", ".step": "step", ".igs": "iges", ".iges": "iges", ".3dm": "3dm"}.get(suffix)
+        if fmt is None:
+            raise ParameterError(f"{path}: unknown CAD format {suffix or '(no suffix)'!r}; "
+                                 f"use .step, .igs or .3dm")
+    if fmt not in WRITERS:
+        raise ParameterError(f"unknown CAD format {fmt!r}; one of {', '.join(WRITERS)}")
+    WRITERS[fmt][1](doc, path)
