@@ -135,7 +135,7 @@ def extreme(curve: SectionCurve, direction, within=None) -> np.ndarray:
     """World point of a section curve furthest along a world ``direction``."""
     d = np.asarray(direction, dtype=float)
     local = np.array([d @ np.asarray(curve.plane.xdir), d @ curve.plane.ydir])
-    u = curve.curve.extreme_point(local, within)
+    u = curve.curve.extreme_param(local, within)
     return curve.points3d(u)
 
 

@@ -166,9 +166,14 @@ class _CurveBase:
         sec = self.derivative(r, 2)[..., : len(d)] @ d
         return r[sec < 0], r[sec > 0]
 
-    def extreme_point(self, direction, within: tuple[float, float] | None = None) -> float:
+    def extreme_param(self, direction, within: tuple[float, float] | None = None) -> float:
         """Parameter of the point furthest along ``direction`` ("most prominent";
-        pass the opposite direction for "most recessed")."""
+        pass the opposite direction for "most recessed").
+
+        Args:
+            direction: (d,) float, in the curve's own coordinates.
+            within: a parameter range to search (None: the whole curve).
+        """
         d = np.asarray(direction, dtype=float)
         cands = list(self.extremes_along(d, within)[0])
         if within is not None:
@@ -180,6 +185,10 @@ class _CurveBase:
             cands = [u[int(np.argmax(self(u)[:, : len(d)] @ d))]]
         c = np.asarray(cands, dtype=float)
         return float(c[int(np.argmax(self(c)[:, : len(d)] @ d))])
+
+    def extreme_point(self, direction, within: tuple[float, float] | None = None) -> np.ndarray:
+        """The point furthest along ``direction``: (d,) float (see :meth:`extreme_param`)."""
+        return self(self.extreme_param(direction, within))
 
     def closest_param(self, point) -> float:
         """Parameter of the curve point nearest ``point``."""

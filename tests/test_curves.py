@@ -101,7 +101,8 @@ def test_curve_finders_on_ellipse():
     assert np.allclose(np.abs(c(c.curvature_extrema("min"))[:, 1]), b, atol=0.05)
     assert c.curvature(umax).min() == pytest.approx(a / b**2, rel=0.01)
     # most prominent along +y and most recessed along a diagonal
-    assert c(c.extreme_point([0, 1]))[1] == pytest.approx(b, abs=0.02)
+    assert c(c.extreme_param([0, 1]))[1] == pytest.approx(b, abs=0.02)
+    assert c.extreme_point([0, 1]) == pytest.approx(c(c.extreme_param([0, 1])))
     # tangent parallel to x at the top and bottom
     up = c.tangent_parallel([1, 0])
     assert np.allclose(np.abs(c(up)[:, 1]), b, atol=0.05)

@@ -1,8 +1,8 @@
 """The measurement functions, one per measurement, each beside its definition.
 
-A function takes a :class:`landmarks.measure.Context` and returns
-``(value, method, landmarks_used[, sides[, warnings]])`` or raises
-:class:`~landmarks.measurements.Missing`.  The first paragraph of each
+A function takes a :class:`~.measuring.Context` and returns a
+:class:`~.catalogue.Taken` (value, method, landmarks used, sides, warnings) or
+raises :class:`~.catalogue.Missing`.  The first paragraph of each
 docstring is the measurement's definition (ISO 8559-1 style).
 """
 
@@ -13,7 +13,7 @@ import numpy as np
 from surfacing import Plane
 
 from ..body import hull_edges, points_at
-from .catalogue import Missing, measurement
+from .catalogue import Missing, Taken, measurement
 from .paths import arc_between, nearest_loop_curve
 from ..shape import centre_back_length
 
@@ -26,7 +26,7 @@ def _height(base: str, what: str):
     def fn(ctx):
         z, sides = ctx.z(base)
         ids = (base,) if base in ctx.result.landmarks else (f"{base}_left", f"{base}_right")
-        return z, f"height of the {what} above the floor" + (" (mean of both sides)" if sides else ""), ids, sides
+        return Taken(z, f"height of the {what} above the floor" + (" (mean of both sides)" if sides else ""), ids, sides)
     fn.__doc__ = f"{what.capitalize()} height: vertical distance from the floor to the {what}.\n"
     return fn
 
@@ -47,8 +47,8 @@ def _above_waist(base: str, what: str):
         z, sides = ctx.z(base)
         w = float(ctx.p("back_waist")[2])
         ids = (base,) if base in ctx.result.landmarks else (f"{base}_left", f"{base}_right")
-        return z - w, f"height of the {what} above the back waist level", ids + ("back_waist",), \
-            {k: v - w for k, v in sides.items()}
+        return Taken(z - w, f"height of the {what} above the back waist level", ids + ("back_waist",),
+            {k: v - w for k, v in sides.items()})
     fn.__doc__ = (f"{what.capitalize()} height above the waist: vertical distance from the waist level "
                   f"(back waist point) to the {what}, the study's convention (its Table 4).\n")
     return fn
@@ -71,7 +71,7 @@ def neck_base_girth(ctx):
     """Neck base girth: circumference of the neck at its base, along the neck-base
     line through the back neck, side neck and front neck points."""
     c = ctx.curve("neck_line", "neck-base line")
-    return c.girth, "length of the neck-base line", ("back_neck", "front_neck", "side_neck_left", "side_neck_right")
+    return Taken(c.girth, "length of the neck-base line", ("back_neck", "front_neck", "side_neck_left", "side_neck_right"))
 
 
 @measurement("neck_girth", "small_girth", seamly2d="neck_mid_circ")
@@ -79,7 +79,7 @@ def neck_girth(ctx):
     """Neck girth: the minimum circumference of the neck, on the section through
     the neck tilted to make it smallest (the study's minimum neck girth)."""
     c = ctx.curve("neck_min_girth", "minimum neck section")
-    return c.girth, "length of the minimum-girth neck section", ()
+    return Taken(c.girth, "length of the minimum-girth neck section", ())
 
 
 @measurement("high_bust_girth", "large_girth", seamly2d="highbust_circ", freesewing="highBust")
@@ -88,8 +88,8 @@ def high_bust_girth(ctx):
     armpits, above the bust, taken as a tape (convex hull)."""
     z, _ = ctx.z("axilla")
     z -= ctx.params.high_bust_below_axilla_mm
-    return ctx.horizontal(z).tape_girth, f"tape girth {ctx.params.high_bust_below_axilla_mm:g} mm below the axilla", \
-        ("axilla_left", "axilla_right")
+    return Taken(ctx.horizontal(z).tape_girth, f"tape girth {ctx.params.high_bust_below_axilla_mm:g} mm below the axilla",
+        ("axilla_left", "axilla_right"))
 
 
 @measurement("bust_girth", "large_girth", seamly2d="bust_circ", freesewing="chest")
@@ -97,7 +97,7 @@ def bust_girth(ctx):
     """Bust girth: horizontal girth of the torso at the height of the bust points,
     taken as a tape over them (convex hull)."""
     z, _ = ctx.z("bust")
-    return ctx.horizontal(z).tape_girth, "tape girth at bust-point height", ("bust_left", "bust_right")
+    return Taken(ctx.horizontal(z).tape_girth, "tape girth at bust-point height", ("bust_left", "bust_right"))
 
 
 def underbust_height(ctx, side: str) -> tuple[float, tuple[str, ...]]:
@@ -146,8 +146,8 @@ def underbust_girth(ctx):
     if not zs:
         raise Missing("no underbust fold on either side")
     z = float(np.mean(zs))
-    return ctx.horizontal(z).tape_girth, f"tape girth at the underbust fold ({z:.0f} mm)", \
-        ("bust_left", "bust_right"), {}, warn
+    return Taken(ctx.horizontal(z).tape_girth, f"tape girth at the underbust fold ({z:.0f} mm)",
+        ("bust_left", "bust_right"), {}, warn)
 
 
 @measurement("waist_girth", "large_girth", seamly2d="waist_circ", freesewing="waist")
@@ -155,7 +155,7 @@ def waist_girth(ctx):
     """Waist girth: circumference of the torso along the waistline, the
     horizontal section through the back, side and front waist points."""
     c = ctx.curve("waistline", "waistline")
-    return c.girth, "length of the waistline", ("back_waist", "front_waist", "side_waist_left", "side_waist_right")
+    return Taken(c.girth, "length of the waistline", ("back_waist", "front_waist", "side_waist_left", "side_waist_right"))
 
 
 @measurement("waist_back", "length", freesewing="waistBack")
@@ -164,8 +164,8 @@ def waist_back(ctx):
     side waist point across the back, along the waistline."""
     c = ctx.curve("waistline", "waistline")
     arc = arc_between(c, ctx.p("side_waist_left"), ctx.p("side_waist_right"), BACK)
-    return arc.length, "waistline between the side waist points, over the back", \
-        ("side_waist_left", "side_waist_right")
+    return Taken(arc.length, "waistline between the side waist points, over the back",
+        ("side_waist_left", "side_waist_right"))
 
 
 def _hip(ctx) -> tuple[float, float, tuple[str, ...]]:
@@ -208,7 +208,7 @@ def hip_girth(ctx):
     """Hip girth: the largest horizontal girth of the torso between the waist and
     the crotch (over the buttocks), taken as a tape (convex hull)."""
     z, g, warn = _hip(ctx)
-    return g, f"largest tape girth below the waist ({z:.0f} mm)", ("back_waist",), {}, warn
+    return Taken(g, f"largest tape girth below the waist ({z:.0f} mm)", ("back_waist",), {}, warn)
 
 
 @measurement("armscye_girth", "large_girth", seamly2d="armscye_circ", bilateral=True)
@@ -218,8 +218,8 @@ def armscye_girth(ctx):
     def side(s):
         return ctx.curve(f"armscye_{s}", f"armscye curve on the {s}").girth
     v, sides = ctx.bilateral(side)
-    return v, "length of the armscye curve (mean of both sides)", ("shoulder_left", "shoulder_right",
-                                                                    "axilla_left", "axilla_right"), sides
+    return Taken(v, "length of the armscye curve (mean of both sides)", ("shoulder_left", "shoulder_right",
+                                                                    "axilla_left", "axilla_right"), sides)
 
 # --- lengths ---------------------------------------------------------------------
 
@@ -229,8 +229,8 @@ def shoulder_length(ctx):
     """Shoulder length: from the side neck point to the shoulder point, over the
     top of the shoulder along the surface."""
     v, sides = ctx.bilateral(lambda s: ctx.arc(ctx.p(f"side_neck_{s}"), ctx.p(f"shoulder_{s}"), UP, None, False))
-    return v, "shorter surface arc on the vertical plane through both points", \
-        ("side_neck_left", "shoulder_left", "side_neck_right", "shoulder_right"), sides
+    return Taken(v, "shorter surface arc on the vertical plane through both points",
+        ("side_neck_left", "shoulder_left", "side_neck_right", "shoulder_right"), sides)
 
 
 def _across(ctx, kind: str, side_dir):
@@ -245,16 +245,16 @@ def _across(ctx, kind: str, side_dir):
 def across_back(ctx):
     """Across back: from back mid-axilla point to back mid-axilla point,
     horizontally across the back at their level, taken as a tape."""
-    return _across(ctx, "back", BACK), "taut length over the back at mid-axilla level", \
-        ("back_mid_axilla_left", "back_mid_axilla_right")
+    return Taken(_across(ctx, "back", BACK), "taut length over the back at mid-axilla level",
+        ("back_mid_axilla_left", "back_mid_axilla_right"))
 
 
 @measurement("across_chest", "length", seamly2d="across_chest_f")
 def across_chest(ctx):
     """Across chest: from front mid-axilla point to front mid-axilla point,
     horizontally across the chest at their level, taken as a tape."""
-    return _across(ctx, "front", FRONT), "taut length over the chest at mid-axilla level", \
-        ("front_mid_axilla_left", "front_mid_axilla_right")
+    return Taken(_across(ctx, "front", FRONT), "taut length over the chest at mid-axilla level",
+        ("front_mid_axilla_left", "front_mid_axilla_right"))
 
 
 @measurement("back_waist_length", "length", seamly2d="neck_back_to_waist_b")
@@ -265,7 +265,7 @@ def back_waist_length(ctx):
     v = centre_back_length(ctx.body, bn, bw, ctx.params.arc_margin_mm, ctx.result.params.shape.back_profile_inset_mm)
     if v is None:
         raise Missing("no mid-sagittal section of the back")
-    return v, "surface length on the mid-sagittal plane", ("back_neck", "back_waist")
+    return Taken(v, "surface length on the mid-sagittal plane", ("back_neck", "back_waist"))
 
 
 @measurement("front_waist_length", "length", seamly2d="neck_front_to_waist_f")
@@ -273,7 +273,7 @@ def front_waist_length(ctx):
     """Front waist length: from the front neck point down the centre front to the
     front waist point, a tape bridging the hollow between the breasts."""
     fn, fw = ctx.p("front_neck"), ctx.p("front_waist")
-    return ctx.arc(fn, fw, UP, FRONT, True), "taut length on the mid-sagittal plane", ("front_neck", "front_waist")
+    return Taken(ctx.arc(fn, fw, UP, FRONT, True), "taut length on the mid-sagittal plane", ("front_neck", "front_waist"))
 
 
 @measurement("side_neck_to_bust", "length", seamly2d="bustpoint_to_neck_side", freesewing="hpsToBust",
@@ -282,8 +282,8 @@ def side_neck_to_bust(ctx):
     """Side neck to bust point: from the side neck point over the front of the
     shoulder and chest to the bust point, taken as a tape."""
     v, sides = ctx.bilateral(lambda s: ctx.arc(ctx.p(f"side_neck_{s}"), ctx.p(f"bust_{s}"), UP, FRONT, True))
-    return v, "taut length on the vertical plane through both points", \
-        ("side_neck_left", "bust_left", "side_neck_right", "bust_right"), sides
+    return Taken(v, "taut length on the vertical plane through both points",
+        ("side_neck_left", "bust_left", "side_neck_right", "bust_right"), sides)
 
 
 def _drop_to_waist(ctx, start: np.ndarray, side_dir, taut: bool) -> float:
@@ -313,8 +313,8 @@ def side_neck_to_waist_front(ctx):
         b = ctx.p(f"bust_{s}")
         return ctx.arc(ctx.p(f"side_neck_{s}"), b, UP, FRONT, True) + _drop_to_waist(ctx, b, FRONT, True)
     v, sides = ctx.bilateral(side)
-    return v, "side neck to bust point, then down the front to the waist level", \
-        ("side_neck_left", "bust_left", "side_neck_right", "bust_right", "back_waist"), sides
+    return Taken(v, "side neck to bust point, then down the front to the waist level",
+        ("side_neck_left", "bust_left", "side_neck_right", "bust_right", "back_waist"), sides)
 
 
 @measurement("side_neck_to_waist_back", "length", seamly2d="neck_side_to_waist_b",
@@ -323,8 +323,8 @@ def side_neck_to_waist_back(ctx):
     """Side neck to waist, back: from the side neck point straight down the back
     to the waist level, taken as a tape over the shoulder blade."""
     v, sides = ctx.bilateral(lambda s: _drop_to_waist(ctx, ctx.p(f"side_neck_{s}"), BACK, True))
-    return v, "taut length down the back on the sagittal plane through the side neck point", \
-        ("side_neck_left", "side_neck_right", "back_waist"), sides
+    return Taken(v, "taut length down the back on the sagittal plane through the side neck point",
+        ("side_neck_left", "side_neck_right", "back_waist"), sides)
 
 
 @measurement("shoulder_to_shoulder", "length", seamly2d="shoulder_tip_to_shoulder_tip_b",
@@ -333,15 +333,15 @@ def shoulder_to_shoulder(ctx):
     """Shoulder to shoulder, back: from shoulder point to shoulder point across
     the back through the back neck point, taken as a tape."""
     a, b, n = ctx.p("shoulder_left"), ctx.p("shoulder_right"), ctx.p("back_neck")
-    return ctx.arc(a, b, None, BACK, True, extra=n), "taut length on the plane through both shoulders and the back neck", \
-        ("shoulder_left", "shoulder_right", "back_neck")
+    return Taken(ctx.arc(a, b, None, BACK, True, extra=n), "taut length on the plane through both shoulders and the back neck",
+        ("shoulder_left", "shoulder_right", "back_neck"))
 
 
 @measurement("bust_span", "breadth", seamly2d="bustpoint_to_bustpoint", freesewing="bustSpan")
 def bust_span(ctx):
     """Bust span: straight distance between the two bust points."""
-    return float(np.linalg.norm(ctx.p("bust_left") - ctx.p("bust_right"))), "distance between the bust points", \
-        ("bust_left", "bust_right")
+    return Taken(float(np.linalg.norm(ctx.p("bust_left") - ctx.p("bust_right"))), "distance between the bust points",
+        ("bust_left", "bust_right"))
 
 
 @measurement("armscye_depth", "depth")
@@ -350,8 +350,8 @@ def armscye_depth(ctx):
     the axilla level."""
     z, sides = ctx.z("axilla")
     bn = float(ctx.p("back_neck")[2])
-    return bn - z, "back neck height minus axilla height", ("back_neck", "axilla_left", "axilla_right"), \
-        {k: bn - v for k, v in sides.items()}
+    return Taken(bn - z, "back neck height minus axilla height", ("back_neck", "axilla_left", "axilla_right"),
+        {k: bn - v for k, v in sides.items()})
 
 
 @measurement("waist_to_hip", "length", seamly2d="waist_to_hip_side", freesewing="waistToSeat")
@@ -359,7 +359,7 @@ def waist_to_hip(ctx):
     """Waist to hip: vertical distance from the waist level down to the hip
     level (the largest girth between waist and crotch)."""
     z, _, warn = _hip(ctx)
-    return float(ctx.p("back_waist")[2]) - z, "waist height minus hip height", ("back_waist",), {}, warn
+    return Taken(float(ctx.p("back_waist")[2]) - z, "waist height minus hip height", ("back_waist",), {}, warn)
 
 
 @measurement("shoulder_slope", "angle", unit="deg", seamly2d="shoulder_slope_neck_side_angle",
@@ -370,5 +370,5 @@ def shoulder_slope(ctx):
     v = ctx.result.factors.shoulder_slope_deg
     if v is None:
         raise Missing("side neck or shoulder points are missing")
-    return v, "angle of the side neck to shoulder line (study Table 2)", \
-        ("side_neck_left", "shoulder_left", "side_neck_right", "shoulder_right")
+    return Taken(v, "angle of the side neck to shoulder line (study Table 2)",
+        ("side_neck_left", "shoulder_left", "side_neck_right", "shoulder_right"))

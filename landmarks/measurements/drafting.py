@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..body import points_at
-from .catalogue import Missing, measurement
+from .catalogue import Missing, Taken, measurement
 from .paths import arc_between, nearest_loop_curve
 
 FRONT, BACK = (0.0, -1.0, 0.0), (0.0, 1.0, 0.0)
@@ -79,8 +79,8 @@ def _bust_z(ctx) -> float:
 def _difference(sector: str, what: str):
     def fn(ctx):
         b, w = sector_arcs(ctx, _bust_z(ctx)), sector_arcs(ctx, float(ctx.p("back_waist")[2]))
-        return b[sector] - w[sector], f"bust-section minus waist-section arc, {what}", \
-            ("bust_left", "bust_right", "scapular_left", "scapular_right", "back_waist")
+        return Taken(b[sector] - w[sector], f"bust-section minus waist-section arc, {what}",
+            ("bust_left", "bust_right", "scapular_left", "scapular_right", "back_waist"))
     fn.__doc__ = (f"Bust-to-waist difference, {what}: the arc length of the half bust section minus that "
                   f"of the half waist section in the {what} sector (the waist suppression that belongs "
                   "there).\n")
@@ -105,16 +105,16 @@ def _bust_half(ctx, side_dir) -> float:
 def bust_front(ctx):
     """Bust front: the front part of the bust girth, side to side across the
     bust points at bust level, taken as a tape."""
-    return _bust_half(ctx, FRONT), "taut arc of the bust section between its side points, front", \
-        ("bust_left", "bust_right")
+    return Taken(_bust_half(ctx, FRONT), "taut arc of the bust section between its side points, front",
+        ("bust_left", "bust_right"))
 
 
 @measurement("bust_back", "large_girth")
 def bust_back(ctx):
     """Bust back: the back part of the bust girth, side to side across the back
     at bust level, taken as a tape."""
-    return _bust_half(ctx, BACK), "taut arc of the bust section between its side points, back", \
-        ("bust_left", "bust_right")
+    return Taken(_bust_half(ctx, BACK), "taut arc of the bust section between its side points, back",
+        ("bust_left", "bust_right"))
 
 
 @measurement("scapular_from_centre_back", "breadth", bilateral=True)
@@ -123,23 +123,23 @@ def scapular_from_centre_back(ctx):
     line to the scapular point (where the back shoulder dart points)."""
     cx = _centre_x(ctx)
     v, sides = ctx.bilateral(lambda s: abs(ctx.p(f"scapular_{s}")[0] - cx))
-    return v, "|x| of the scapular point from the back neck point", ("scapular_left", "scapular_right"), sides
+    return Taken(v, "|x| of the scapular point from the back neck point", ("scapular_left", "scapular_right"), sides)
 
 
 @measurement("scapular_below_side_neck", "height", bilateral=True)
 def scapular_below_side_neck(ctx):
     """Scapular point below the side neck point: vertical distance."""
     v, sides = ctx.bilateral(lambda s: ctx.p(f"side_neck_{s}")[2] - ctx.p(f"scapular_{s}")[2])
-    return v, "side neck height minus scapular point height", \
-        ("side_neck_left", "scapular_left", "side_neck_right", "scapular_right"), sides
+    return Taken(v, "side neck height minus scapular point height",
+        ("side_neck_left", "scapular_left", "side_neck_right", "scapular_right"), sides)
 
 
 @measurement("neck_width", "breadth")
 def neck_width(ctx):
     """Neck width: horizontal distance between the two side neck points."""
     a, b = ctx.p("side_neck_left"), ctx.p("side_neck_right")
-    return float(np.hypot(a[0] - b[0], a[1] - b[1])), "horizontal distance between the side neck points", \
-        ("side_neck_left", "side_neck_right")
+    return Taken(float(np.hypot(a[0] - b[0], a[1] - b[1])), "horizontal distance between the side neck points",
+        ("side_neck_left", "side_neck_right"))
 
 
 @measurement("bust_dart_angle", "angle", unit="deg", bilateral=True)
@@ -171,5 +171,5 @@ def bust_dart_angle(ctx):
         cos = float(u @ v / (np.linalg.norm(u) * np.linalg.norm(v)))
         return 180.0 - float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
     v, sides = ctx.bilateral(side)
-    return v, "180 deg minus the profile's angle at the bust point (mid-axilla level to waist level)", \
-        ("front_mid_axilla_left", "bust_left", "front_mid_axilla_right", "bust_right", "back_waist"), sides
+    return Taken(v, "180 deg minus the profile's angle at the bust point (mid-axilla level to waist level)",
+        ("front_mid_axilla_left", "bust_left", "front_mid_axilla_right", "bust_right", "back_waist"), sides)

@@ -18,7 +18,7 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
-from .catalogue import CATALOGUE, FUNCTIONS, MEASUREMENT_SCHEMA, Measurement, Missing
+from .catalogue import CATALOGUE, FUNCTIONS, MEASUREMENT_SCHEMA, Measurement, Missing, Taken
 from ..params import MeasureParams
 from .paths import surface_arc
 from ..finder import LandmarkResult
@@ -168,22 +168,16 @@ def measure(result: LandmarkResult, params: MeasureParams | None = None,
     for mid in (only or tuple(CATALOGUE)):
         fn = FUNCTIONS[mid]
         try:
-            value, method, uses, sides, warn = _normalise(fn(ctx))
-            out[mid] = Measurement(mid, value, method, uses, sides, warn)
+            t = fn(ctx)
+            if not isinstance(t, Taken):
+                raise TypeError(f"measurement function {mid} returned {type(t).__name__}, not Taken")
+            out[mid] = Measurement(mid, float(t.value), t.method, tuple(t.landmarks), dict(t.sides), tuple(t.warnings))
         except Missing as exc:
             out[mid] = Measurement(mid, None, missing_reason=str(exc))
         except (ValueError, np.linalg.LinAlgError) as exc:  # a degenerate section
             out[mid] = Measurement(mid, None, missing_reason=f"could not be taken ({exc})")
     f = result.factors
     return MeasurementSet(result.scan.source, out, result.scan.stature, dict(f.groups), f.to_dict())
-
-
-def _normalise(r) -> tuple:
-    """(value, method, landmarks, sides, warnings) from a function's return."""
-    value, method, uses = r[0], r[1], tuple(r[2])
-    sides = r[3] if len(r) > 3 else {}
-    warn = tuple(r[4]) if len(r) > 4 else ()
-    return float(value), method, uses, dict(sides), warn
 
 
 __all__ = ["Context", "MeasurementSet", "measure"]
