@@ -1,25 +1,9 @@
-"""A close-fitting women's bodice block, back and front, drafted from a scan.
+"""A close-fitting women's bodice block, back and front, drafted from a
+``Mapping[str, float]`` of body measurements.
 
 The construction follows the order of Winifred Aldrich's close-fitting bodice
-block (*Metric Pattern Cutting for Women's Wear*): centre back and nape, back
-neck, shoulder with a back shoulder dart, scye depth, across back, side seam
-at the bust line; centre front, front neck, shoulder, across chest, bust
-point and bust dart, waist darts.  Where the textbook uses proportions of the
-bust girth, this block takes the scan's own values:
-
-* the back/front split of the bust line is the scan's back and front bust
-  arcs (``bust_back``, ``bust_front``), scaled to bust girth + ease;
-* the back shoulder dart points at the scapular point
-  (``scapular_from_centre_back``, ``scapular_below_side_neck``);
-* the bust dart points at the bust point (``bust_span``, ``side_neck_to_bust``)
-  and ends ``bust_dart_apex_offset_mm`` short of it; its angle is a fraction of
-  the front's bend over the bust (``bust_dart_angle``);
-* the waist suppression (bust-line width minus waist width) is shared between
-  the centre back seam, the waist darts and the side seams in proportion to the
-  scan's bust-to-waist difference in the sector beside each of them
-  (``bust_waist_difference_*``): a seam or dart takes the difference of the
-  body sectors on either side of it (half of each; the centre front is on the
-  fold, so the front dart takes all of its sector).
+block, taking the body's own values where the textbook uses proportions of the
+bust girth; docs/patterns.md describes each step and its choices.
 
 Coordinates are millimetres, x from the centre line towards the side, y up from
 the waist line; each piece is drafted in its own frame.
@@ -28,13 +12,15 @@ the waist line; each piece is drafted in its own frame.
 from __future__ import annotations
 
 import datetime as _dt
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
 from surfacing.errors import ScanblockError
 
-from .geometry import P, Path, Segment, point_along, smooth_through, unit
+from .geometry import P, Path, Segment, arc_length_to, left_normal, point_along, smooth_through, unit
 from .part import Dart, Notch, Part
 
 #: Measurements the block needs (IDs of :data:`landmarks.CATALOGUE`).
@@ -47,9 +33,23 @@ REQUIRED = (
     "bust_waist_difference_front_side", "bust_waist_difference_front_centre",
 )
 
+#: The measurements each piece is drafted from (recorded on the piece).
+BACK_MEASUREMENTS = (
+    "back_waist_length", "side_neck_to_waist_back", "neck_width", "shoulder_length", "shoulder_slope",
+    "armscye_depth", "across_back", "bust_back", "bust_front", "bust_girth", "waist_back",
+    "scapular_from_centre_back", "scapular_below_side_neck", "bust_waist_difference_back_centre",
+    "bust_waist_difference_back_side",
+)
+FRONT_MEASUREMENTS = (
+    "front_waist_length", "side_neck_to_waist_front", "side_neck_to_bust", "bust_span", "neck_width",
+    "shoulder_length", "shoulder_slope", "across_chest", "bust_front", "bust_back", "bust_girth",
+    "waist_girth", "waist_back", "bust_dart_angle", "bust_waist_difference_front_side",
+    "bust_waist_difference_front_centre",
+)
+
 
 #: Waist suppression shares (back: centre back, dart, side; front: side, dart)
-#: used when the scan's bust-to-waist differences are all zero or negative.
+#: used when the body's bust-to-waist differences are all zero or negative.
 DEFAULT_BACK_SHARES = (0.2, 0.5, 0.3)
 DEFAULT_FRONT_SHARES = (0.35, 0.65)
 #: Checks that the measurements make a block: the scye line at least this far
@@ -72,35 +72,33 @@ class BlockError(ScanblockError, ValueError):
 
 @dataclass(frozen=True)
 class BlockOptions:
-    """Ease and dart options of the block.
+    """Ease and dart options of the block, lengths in mm.
 
     Attributes:
-        bust_ease_mm: added to the bust girth (whole body) at the bust line.
-        waist_ease_mm: added to the waist girth (whole body).
-        neck_ease_mm: added to half the neck width at the side neck point.
-        armhole_drop_mm: the scye line lies this far below the axilla level.
-        across_back_ease_mm, across_chest_ease_mm: added to half the across
-            back / across chest.
-        back_shoulder_dart_mm: intake of the back shoulder dart.
-        back_waist_dart_height: back waist dart apex height as a fraction of
-            the scye depth above the waist.
-        bust_dart_fraction: the bust dart angle as a fraction of the front's
-            bend over the bust (``bust_dart_angle``); the rest is left to ease.
-        bust_dart_apex_offset_mm: darts end this far short of the bust point.
-        bust_dart_below_armhole_mm: the side bust dart's centre lies at least
-            this far below the armhole.
-        front_waist_dart_apex_offset_mm: the front waist dart ends this far
-            below the bust point.
-        max_centre_back_shaping_mm: the centre back seam takes at most this.
-        shoulder_dart_min_fraction, shoulder_dart_max_fraction: the back
-            shoulder dart's centre stays within this part of the shoulder line
-            (from the side neck point) however far the scapular point lies.
-        min_dart_length_mm: the back shoulder dart is at least this long.
-        min_back_neck_rise_mm: the back side neck point lies at least this far
-            above the nape.
-        min_front_neck_depth_mm: the front side neck point lies at least this
-            far above the centre front neck point.
-        notch_depth_mm: depth of balance notches.
+        bust_ease_mm: added to the bust girth at the bust line.
+        waist_ease_mm: added to the waist girth.
+        neck_ease_mm: added to half the neck width.
+        armhole_drop_mm: scye line below the axilla level.
+        across_back_ease_mm: added to half the across back.
+        across_chest_ease_mm: added to half the across chest.
+        back_shoulder_dart_mm: back shoulder dart intake.
+        back_waist_dart_height: back waist dart apex height, fraction of the
+            scye line's height.
+        bust_dart_fraction: bust dart angle, fraction of ``bust_dart_angle``.
+        bust_dart_apex_offset_mm: bust dart end short of the bust point.
+        bust_dart_below_armhole_mm: least depth of the bust dart's centre
+            below the armhole.
+        front_waist_dart_apex_offset_mm: front waist dart end below the bust point.
+        max_centre_back_shaping_mm: most waist suppression at the centre back.
+        shoulder_dart_min_fraction: least distance of the back shoulder
+            dart's centre from the side neck point, fraction of the shoulder.
+        shoulder_dart_max_fraction: most such distance.
+        min_dart_length_mm: least back shoulder dart length.
+        min_back_neck_rise_mm: least rise of the back side neck point over
+            the nape.
+        min_front_neck_depth_mm: least rise of the front side neck point
+            over the centre front neck.
+        notch_depth_mm: balance notch depth.
         double_notch_mm: spacing of the back armhole's double notch.
     """
 
@@ -139,20 +137,41 @@ class BlockOptions:
 
 @dataclass(frozen=True)
 class Block:
-    """The drafted block: its pieces and what they were drafted from."""
+    """The drafted block: its pieces and what they were drafted from.
+
+    Attributes:
+        parts: the pieces, back then front.
+        measurements: ``{id: value}`` of :data:`REQUIRED` used.
+        options: the ease and dart options used.
+        subject: written on the piece labels.
+        warnings: remarks on the draft (e.g. no waist suppression).
+        checks: the construction's balance figures (mm, degrees):
+            ``bust_line_girth``, ``back`` and ``front`` (per piece: side seam
+            length, dart intake, waist suppression shares), ``half_bust_back``,
+            ``half_bust_front``.
+    """
 
     parts: tuple[Part, ...]
-    measurements: dict
+    measurements: dict[str, float]
     options: BlockOptions
     subject: str = ""
     warnings: tuple[str, ...] = ()
-    checks: dict = field(default_factory=dict)
+    checks: dict[str, Any] = field(default_factory=dict)
 
     def part(self, name: str) -> Part:
-        return next(p for p in self.parts if p.name == name)
+        """The piece named ``name``.
+
+        Raises:
+            KeyError: the block has no piece of that name.
+        """
+        for p in self.parts:
+            if p.name == name:
+                return p
+        raise KeyError(f"the block has no part {name!r}; its parts are " + ", ".join(p.name for p in self.parts))
 
 
-def _shares(weights: list[float], total: float, default: list[float]) -> list[float]:
+def _shares(weights: list[float], total: float, default: tuple[float, ...]) -> list[float]:
+    """``total`` split in proportion to the positive ``weights`` (``default`` when none is)."""
     w = [max(x, 0.0) for x in weights]
     if sum(w) <= 1e-9:
         w = list(default)
@@ -161,6 +180,7 @@ def _shares(weights: list[float], total: float, default: list[float]) -> list[fl
 
 
 def _notches_at(edge: Path, distances: list[float], inward_sign: float, depth: float, name: str) -> list[Notch]:
+    """Notches at arc lengths along an edge, cut towards its left (``inward_sign`` 1) or right (-1)."""
     out = []
     for i, d in enumerate(distances):
         p, t = point_along(edge, d)
@@ -175,25 +195,39 @@ def _grainline(x: float, armhole_y: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _label(piece: str, subject: str, qty: int, fold: bool) -> tuple[str, ...]:
+    """The label's lines."""
     return (f"Piece: {piece}", f"Subject: {subject or '-'}",
             f"Quantity: {qty}" + (" on fold" if fold else ""), f"Date: {_dt.date.today().isoformat()}",
             "scanblock close-fitting bodice block")
 
 
-def _shoulder_directions(m: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _shoulder_directions(m: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(along the shoulder line from the side neck point, its normal down
     towards the centre, its normal up and out) for the measured shoulder slope."""
     th = np.radians(m["shoulder_slope"])
     return P(np.cos(th), -np.sin(th)), P(-np.sin(th), -np.cos(th)), P(np.sin(th), np.cos(th))
 
 
-def _side_neck(m: dict, o: BlockOptions, length_id: str, min_y: float) -> np.ndarray:
+def _side_neck(m: Mapping[str, float], o: BlockOptions, length_id: str, min_y: float) -> np.ndarray:
     """The side neck point: half the neck width plus ease out, the side-neck-to-
     waist length up (at least ``min_y``)."""
     return P(0.5 * m["neck_width"] + o.neck_ease_mm, max(m[length_id], min_y))
 
 
-def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part, dict]:
+def draft_back(m: Mapping[str, float], o: BlockOptions, wb: float, subject: str) -> tuple[Part, dict[str, Any]]:
+    """Draft the back.
+
+    Args:
+        m: the :data:`REQUIRED` measurements.
+        o: the options.
+        wb: the back's width at the bust line (mm).
+        subject: written on the label.
+
+    Returns:
+        The piece and its checks: ``side_length``, ``shoulder_total``,
+        ``y_scye`` (mm) and the waist ``suppression`` at ``centre_back``,
+        ``waist_dart`` and ``side`` (mm).
+    """
     sdir, down_in, up_out = _shoulder_directions(m)
     nape = P(0.0, m["back_waist_length"])
     sn = _side_neck(m, o, "side_neck_to_waist_back", nape[1] + o.min_back_neck_rise_mm)
@@ -226,7 +260,8 @@ def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part,
     edges = {
         "waist": Path((Segment.line((cb, 0.0), w_side),)),
         "side_seam": Path((Segment.line(w_side, top),)),
-        "armhole": Path(tuple(smooth_through([top, ab, sh], _inward_normal(w_side, top), up_out))),
+        # the armhole leaves the side seam square to it, so back and front join without a kink
+        "armhole": Path(tuple(smooth_through([top, ab, sh], left_normal(w_side, top), up_out))),
         "shoulder": Path((Segment.line(sh, sn),)),
         "neckline": Path(tuple(smooth_through([sn, nape], down_in, (-1.0, 0.0)))),
         "centre_back": Path((Segment.line(nape, (0.0, y_s)), Segment.line((0.0, y_s), (cb, 0.0)))),
@@ -234,40 +269,38 @@ def draft_back(m: dict, o: BlockOptions, wb: float, subject: str) -> tuple[Part,
     outline = Path(tuple(s for k in ("waist", "side_seam", "armhole", "shoulder", "neckline", "centre_back")
                          for s in edges[k].segments), closed=True)
     side_len = edges["side_seam"].length
-    at = _dist_to(edges["armhole"], ab)
+    at = arc_length_to(edges["armhole"], ab)
     notches = (_notches_at(edges["armhole"], [at, at + o.double_notch_mm], 1.0, o.notch_depth_mm, "armhole_back")
                + _notches_at(edges["side_seam"], [0.5 * side_len], 1.0, o.notch_depth_mm, "side"))
     pts = {"nape": nape, "side_neck": sn, "shoulder": sh, "across_back": ab, "side_top": top, "waist_side": w_side,
            "centre_back_waist": P(cb, 0.0), "scye_centre_back": P(0.0, y_s), "scapular_dart_apex": apex,
            "waist_dart_apex": wd_apex}
-    part = Part("back", outline, edges, pts,
-                (Dart("shoulder_dart", legs[0], legs[1], apex), Dart("waist_dart", wd[0], wd[1], wd_apex)),
-                tuple(notches), _grainline(GRAIN_AT["back"] * wb, y_s), _label("back", subject, 2, False),
-                P(LABEL_AT["back"][0] * wb, LABEL_AT["back"][1] * y_s), 2, False,
-                ("back_waist_length", "side_neck_to_waist_back", "neck_width", "shoulder_length", "shoulder_slope",
-                 "armscye_depth", "across_back", "bust_back", "bust_front", "bust_girth", "waist_back",
-                 "scapular_from_centre_back", "scapular_below_side_neck", "bust_waist_difference_back_centre",
-                 "bust_waist_difference_back_side"), asdict(o))
+    part = Part(name="back", outline=outline, edges=edges, points=pts,
+                darts=(Dart("shoulder_dart", legs[0], legs[1], apex), Dart("waist_dart", wd[0], wd[1], wd_apex)),
+                notches=tuple(notches), grainline=_grainline(GRAIN_AT["back"] * wb, y_s),
+                label=_label("back", subject, 2, False),
+                label_anchor=P(LABEL_AT["back"][0] * wb, LABEL_AT["back"][1] * y_s), quantity=2, on_fold=False,
+                measurements=BACK_MEASUREMENTS, options=asdict(o))
     return part, {"side_length": side_len, "shoulder_total": total_sh, "y_scye": y_s,
                   "suppression": {"centre_back": cb, "waist_dart": dart, "side": side}}
 
 
-def _inward_normal(a, b) -> np.ndarray:
-    """Unit normal of the seam a -> b turned towards the centre line (for a
-    side seam running up at +x): the armhole leaves the seam square to it, so
-    front and back armholes join without a kink."""
-    u = unit(np.asarray(b) - np.asarray(a))
-    return P(-u[1], u[0])
+def draft_front(m: Mapping[str, float], o: BlockOptions, wf: float, back_side_len: float,
+                subject: str) -> tuple[Part, dict[str, Any]]:
+    """Draft the front.
 
+    Args:
+        m: the :data:`REQUIRED` measurements.
+        o: the options.
+        wf: the front's width at the bust line (mm).
+        back_side_len: the back's side seam length (mm), matched with the bust dart closed.
+        subject: written on the label.
 
-def _dist_to(path: Path, q) -> float:
-    """Arc length along a path to its point nearest ``q``."""
-    pts = path.polyline(0.25)
-    k = int(np.argmin(np.linalg.norm(pts - np.asarray(q), axis=1)))
-    return float(np.sum(np.linalg.norm(np.diff(pts[: k + 1], axis=0), axis=1)))
-
-
-def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subject: str) -> tuple[Part, dict]:
+    Returns:
+        The piece and its checks: ``side_length_with_dart``,
+        ``bust_dart_intake`` (mm), ``bust_dart_angle_deg`` and the waist
+        ``suppression`` at ``waist_dart`` and ``side`` (mm).
+    """
     sdir, down_in, up_out = _shoulder_directions(m)
     fn = P(0.0, m["front_waist_length"])
     sn = _side_neck(m, o, "side_neck_to_waist_front", fn[1] + o.min_front_neck_depth_mm)
@@ -305,31 +338,31 @@ def draft_front(m: dict, o: BlockOptions, wf: float, back_side_len: float, subje
     edges = {
         "waist": Path((Segment.line((0.0, 0.0), w_side),)),
         "side_seam": Path((Segment.line(w_side, lower), Segment.line(lower, upper), Segment.line(upper, top))),
-        "armhole": Path(tuple(smooth_through([top, ac, sh], _inward_normal(upper, top), up_out))),
+        "armhole": Path(tuple(smooth_through([top, ac, sh], left_normal(upper, top), up_out))),
         "shoulder": Path((Segment.line(sh, sn),)),
         "neckline": Path(tuple(smooth_through([sn, fn], down_in, (-1.0, 0.0)))),
         "centre_front": Path((Segment.line(fn, (0.0, 0.0)),)),
     }
     outline = Path(tuple(s for k in ("waist", "side_seam", "armhole", "shoulder", "neckline", "centre_front")
                          for s in edges[k].segments), closed=True)
-    notches = (_notches_at(edges["armhole"], [_dist_to(edges["armhole"], ac)], 1.0, o.notch_depth_mm, "armhole_front")
+    notches = (_notches_at(edges["armhole"], [arc_length_to(edges["armhole"], ac)], 1.0, o.notch_depth_mm,
+                           "armhole_front")
                + _notches_at(edges["side_seam"], [0.5 * back_side_len if 0.5 * back_side_len <= lower_len
                                                   else 0.5 * back_side_len + intake], 1.0, o.notch_depth_mm, "side"))
     pts = {"centre_front_neck": fn, "side_neck": sn, "shoulder": sh, "bust_point": bp, "across_chest": ac,
            "side_top": top, "waist_side": w_side, "bust_dart_apex": apex, "waist_dart_apex": wd_apex}
-    part = Part("front", outline, edges, pts,
-                (Dart("bust_dart", lower, upper, apex), Dart("waist_dart", wd[0], wd[1], wd_apex)),
-                tuple(notches), _grainline(GRAIN_AT["front"] * bx, top[1]), _label("front", subject, 1, True),
-                P(LABEL_AT["front"][0] * wf, LABEL_AT["front"][1] * top[1]), 1, True,
-                ("front_waist_length", "side_neck_to_waist_front", "side_neck_to_bust", "bust_span", "neck_width",
-                 "shoulder_length", "shoulder_slope", "across_chest", "bust_front", "bust_back", "bust_girth",
-                 "waist_girth", "waist_back", "bust_dart_angle", "bust_waist_difference_front_side",
-                 "bust_waist_difference_front_centre"), asdict(o))
+    part = Part(name="front", outline=outline, edges=edges, points=pts,
+                darts=(Dart("bust_dart", lower, upper, apex), Dart("waist_dart", wd[0], wd[1], wd_apex)),
+                notches=tuple(notches), grainline=_grainline(GRAIN_AT["front"] * bx, top[1]),
+                label=_label("front", subject, 1, True),
+                label_anchor=P(LABEL_AT["front"][0] * wf, LABEL_AT["front"][1] * top[1]), quantity=1, on_fold=True,
+                measurements=FRONT_MEASUREMENTS, options=asdict(o))
     return part, {"side_length_with_dart": edges["side_seam"].length, "bust_dart_intake": intake,
                   "bust_dart_angle_deg": float(np.degrees(alpha)), "suppression": {"waist_dart": dart, "side": side}}
 
 
-def draft_block(values: dict, options: BlockOptions = BlockOptions(), subject: str = "") -> Block:
+def draft_block(values: Mapping[str, float | None], options: BlockOptions = BlockOptions(),
+                subject: str = "") -> Block:
     """Draft the back and front of the block.
 
     Args:

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import html
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,11 +15,28 @@ from .bodice import Block
 from .layout import TEST_SQUARE_MM, extent, laid_out, piece_lines
 from .part import Part
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
 MARGIN_MM = 10.0
 A4_MM = (210.0, 297.0)
+#: Matplotlib settings while writing PDFs: embed the fonts as TrueType (Type 42),
+#: not as matplotlib's default Type 3.
+PDF_RC = {"pdf.fonttype": 42}
+
+
+@contextmanager
+def _pdf_settings() -> Iterator[None]:
+    """:data:`PDF_RC` in force for the PDF written inside (not globally)."""
+    import matplotlib
+
+    with matplotlib.rc_context(PDF_RC):
+        yield
 
 
 def _frame(block: Block, sa: float) -> tuple[list[Part], float, float, float, float]:
+    """The laid-out pieces and the drawing's window (x0, y0, x1, y1), margins included."""
     parts = laid_out(block, sa)
     x0, y0, x1, y1 = extent(parts, sa)
     # room for the test square under the pieces
@@ -29,7 +49,7 @@ def to_svg(block: Block, seam_allowance_mm: float = 0.0) -> str:
     parts, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
     w, h = x1 - x0, y1 - y0
 
-    def xy(p) -> str:
+    def xy(p: np.ndarray) -> str:
         return f"{p[0] - x0:.3f},{y1 - p[1]:.3f}"
 
     def poly(p: np.ndarray, closed: bool) -> str:
@@ -52,9 +72,10 @@ def to_svg(block: Block, seam_allowance_mm: float = 0.0) -> str:
         if seam_allowance_mm > 0:
             out.append(f'<path class="cut" d="{poly(part.cut_polygon(seam_allowance_mm), True)}"/>')
         lines = piece_lines(part)
-        for key, colour in (("darts", "red"), ("notches", "blue"), ("grainline", "green")):
-            for pl in lines[key]:
-                out.append(f'<path class="{key}" stroke="{colour}" d="{poly(pl, False)}"/>')
+        for kind, colour, polylines in (("darts", "red", lines.darts), ("notches", "blue", lines.notches),
+                                        ("grainline", "green", lines.grainline)):
+            for pl in polylines:
+                out.append(f'<path class="{kind}" stroke="{colour}" d="{poly(pl, False)}"/>')
         a = part.label_anchor
         for i, t in enumerate(part.label):
             out.append(f'<text x="{a[0] - x0:.2f}" y="{y1 - a[1] + 6 * i:.2f}" font-size="4" fill="black" '
@@ -69,7 +90,8 @@ def to_svg(block: Block, seam_allowance_mm: float = 0.0) -> str:
     return "\n".join(out) + "\n"
 
 
-def _draw(ax, parts: list[Part], sa: float, square_at: tuple[float, float]) -> None:
+def _draw(ax: Axes, parts: list[Part], sa: float, square_at: tuple[float, float]) -> None:
+    """Draw the pieces and the test square (its lower left corner at ``square_at``)."""
     for part in parts:
         q = part.polygon(0.3)
         ax.plot(*np.vstack([q, q[:1]]).T, color="k", lw=0.6)
@@ -77,8 +99,8 @@ def _draw(ax, parts: list[Part], sa: float, square_at: tuple[float, float]) -> N
             c = part.cut_polygon(sa)
             ax.plot(*np.vstack([c, c[:1]]).T, color="k", lw=0.3, ls="--")
         lines = piece_lines(part)
-        for key, colour in (("darts", "r"), ("notches", "b"), ("grainline", "g")):
-            for pl in lines[key]:
+        for colour, polylines in (("r", lines.darts), ("b", lines.notches), ("g", lines.grainline)):
+            for pl in polylines:
                 ax.plot(pl[:, 0], pl[:, 1], color=colour, lw=0.5)
         a = part.label_anchor
         for i, t in enumerate(part.label):
@@ -89,7 +111,8 @@ def _draw(ax, parts: list[Part], sa: float, square_at: tuple[float, float]) -> N
     ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top")
 
 
-def _figure(w_mm: float, h_mm: float, mm_per_inch: float = 25.4):
+def _figure(w_mm: float, h_mm: float, mm_per_inch: float = 25.4) -> tuple[Figure, Axes]:
+    """A figure of that size, one axes filling it, no frame."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(w_mm / mm_per_inch, h_mm / mm_per_inch))
@@ -98,7 +121,7 @@ def _figure(w_mm: float, h_mm: float, mm_per_inch: float = 25.4):
     return fig, ax
 
 
-def figure(block: Block, seam_allowance_mm: float = 0.0, mm_per_inch: float = 25.4):
+def figure(block: Block, seam_allowance_mm: float = 0.0, mm_per_inch: float = 25.4) -> Figure:
     """A matplotlib figure of the whole laid-out block; 1:1 on paper with the
     default ``mm_per_inch`` (larger values draw it smaller, e.g. for a picture)."""
     parts, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
@@ -110,11 +133,13 @@ def figure(block: Block, seam_allowance_mm: float = 0.0, mm_per_inch: float = 25
 
 
 def write_pdf(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
-    """One page exactly the size of the laid-out block, 1:1."""
-    figure(block, seam_allowance_mm).savefig(path, format="pdf")
+    """One page exactly the size of the laid-out block, 1:1 (TrueType fonts)."""
+    with _pdf_settings():
+        figure(block, seam_allowance_mm).savefig(path, format="pdf")
 
 
-def tiles(block: Block, seam_allowance_mm: float = 0.0, page_mm=A4_MM) -> list[tuple[float, float, float, float]]:
+def tiles(block: Block, seam_allowance_mm: float = 0.0,
+          page_mm: tuple[float, float] = A4_MM) -> list[tuple[float, float, float, float]]:
     """The windows (x0, y0, x1, y1) of the drawing printed one per A4 page
     (portrait, ``MARGIN_MM`` unprinted at each edge), left to right, top down."""
     _, x0, y0, x1, y1 = _frame(block, seam_allowance_mm)
@@ -125,13 +150,13 @@ def tiles(block: Block, seam_allowance_mm: float = 0.0, page_mm=A4_MM) -> list[t
 
 def write_pdf_tiled(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> int:
     """The drawing 1:1 on A4 pages to print, trim at the frame and tape together;
-    each page names its row and column.  Returns the number of pages."""
+    each page names its row and column (TrueType fonts).  Returns the number of pages."""
     from matplotlib.backends.backend_pdf import PdfPages
 
     parts, fx0, fy0, _, _ = _frame(block, seam_allowance_mm)
     wins = tiles(block, seam_allowance_mm)
     ncols = len({w[0] for w in wins})
-    with PdfPages(path) as pdf:
+    with _pdf_settings(), PdfPages(path) as pdf:
         for k, (x0, y0, x1, y1) in enumerate(wins):
             fig, ax = _figure(*A4_MM)
             ax.set_xlim(x0 - MARGIN_MM, x1 + MARGIN_MM)

@@ -8,6 +8,7 @@ AAMA layers written: 1 boundary (cutting line) and piece text, 4 notches,
 
 from __future__ import annotations
 
+import logging
 import os
 
 import numpy as np
@@ -20,6 +21,7 @@ PLAIN_LAYERS = {"CUT": 7, "SEW": 5, "DARTS": 1, "NOTCHES": 3, "GRAINLINE": 2, "T
 
 
 def _closed(p: np.ndarray) -> list[tuple[float, float]]:
+    """A polyline's points as DXF vertices."""
     return [(float(x), float(y)) for x, y in p]
 
 
@@ -28,8 +30,6 @@ def write_aama(block: Block, path: str | os.PathLike, seam_allowance_mm: float =
     in model space; sew line on layer 14 and, with a seam allowance, the cutting
     line on layer 1 (without one, the net outline is the boundary)."""
     import ezdxf
-
-    import logging
 
     log = logging.getLogger("ezdxf")
     level = log.level
@@ -51,11 +51,11 @@ def write_aama(block: Block, path: str | os.PathLike, seam_allowance_mm: float =
         if seam_allowance_mm > 0:
             blk.add_polyline2d(_closed(part.polygon()), close=True, dxfattribs={"layer": "14"})
         lines = piece_lines(part)
-        for d in lines["darts"]:
+        for d in lines.darts:
             blk.add_polyline2d(_closed(d), dxfattribs={"layer": "8"})
-        for n in lines["notches"]:
+        for n in lines.notches:
             blk.add_line(tuple(n[0]), tuple(n[1]), dxfattribs={"layer": "4"})
-        for g in lines["grainline"]:
+        for g in lines.grainline:
             blk.add_line(tuple(g[0]), tuple(g[1]), dxfattribs={"layer": "7"})
         a = part.label_anchor if part.label_anchor is not None else cut.mean(axis=0)
         piece_text = [f"Piece Name: {part.name.upper()}", f"Quantity: {part.quantity}",
@@ -83,8 +83,8 @@ def write_plain(block: Block, path: str | os.PathLike, seam_allowance_mm: float 
         if seam_allowance_mm > 0:
             msp.add_lwpolyline(_closed(part.polygon()), close=True, dxfattribs={"layer": "SEW"})
         lines = piece_lines(part)
-        for layer, key in (("DARTS", "darts"), ("NOTCHES", "notches"), ("GRAINLINE", "grainline")):
-            for pl in lines[key]:
+        for layer, polylines in (("DARTS", lines.darts), ("NOTCHES", lines.notches), ("GRAINLINE", lines.grainline)):
+            for pl in polylines:
                 msp.add_lwpolyline(_closed(pl), dxfattribs={"layer": layer})
         a = part.label_anchor
         for i, t in enumerate(part.label):

@@ -4,19 +4,65 @@ smooth curves through given points with given end tangents."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 _GX, _GW = np.polynomial.legendre.leggauss(16)
 
 
+def values_equal(a: Any, b: Any) -> bool:
+    """Equality of values that may hold numpy arrays (in tuples, lists or
+    dicts): arrays are equal when they have the same shape and elements."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and np.array_equal(a, b)
+    if isinstance(a, (tuple, list)) and isinstance(b, (tuple, list)):
+        return type(a) is type(b) and len(a) == len(b) and all(values_equal(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(values_equal(a[k], b[k]) for k in a)
+    return bool(a == b)
+
+
+def _hashable(v: Any) -> Hashable:
+    """A hashable stand-in for a value that :func:`values_equal` compares."""
+    if isinstance(v, np.ndarray):
+        return v.shape, tuple(v.ravel().tolist())
+    if isinstance(v, (tuple, list)):
+        return type(v).__name__, tuple(_hashable(x) for x in v)
+    if isinstance(v, dict):
+        return "dict", tuple(sorted((k, _hashable(x)) for k, x in v.items()))
+    return v
+
+
+class ArrayValued:
+    """Value equality and hashing for frozen dataclasses with numpy array
+    fields (declare them with ``eq=False`` so that these are kept): two
+    instances are equal when they are of the same class and every field is
+    equal by :func:`values_equal`."""
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return all(values_equal(getattr(self, f.name), getattr(other, f.name)) for f in fields(self))
+
+    def __hash__(self) -> int:
+        return hash(tuple(_hashable(getattr(self, f.name)) for f in fields(self)))
+
+
 def P(x: float, y: float) -> np.ndarray:
-    """A 2D point."""
+    """A 2D point, shape (2,) float."""
     return np.array([float(x), float(y)])
 
 
-def unit(v) -> np.ndarray:
+def unit(v: ArrayLike) -> np.ndarray:
+    """``v`` scaled to length 1 (shape (2,) float).
+
+    Raises:
+        ValueError: ``v`` has length 0.
+    """
     v = np.asarray(v, dtype=float)
     n = float(np.hypot(v[0], v[1]))
     if n == 0.0:
@@ -24,40 +70,51 @@ def unit(v) -> np.ndarray:
     return v / n
 
 
-@dataclass(frozen=True)
-class Segment:
-    """A straight line (2 points) or a cubic Bézier curve (4 points)."""
+@dataclass(frozen=True, eq=False)
+class Segment(ArrayValued):
+    """A straight line (2 points) or a cubic Bézier curve (4 points).
 
-    ctrl: tuple
+    Attributes:
+        ctrl: the control points, each shape (2,) float (mm).
+    """
+
+    ctrl: tuple[np.ndarray, ...]
 
     @classmethod
-    def line(cls, a, b) -> "Segment":
+    def line(cls, a: Sequence[float], b: Sequence[float]) -> "Segment":
+        """The straight line from ``a`` to ``b``."""
         return cls((P(*a), P(*b)))
 
     @classmethod
-    def cubic(cls, a, c1, c2, b) -> "Segment":
+    def cubic(cls, a: Sequence[float], c1: Sequence[float], c2: Sequence[float], b: Sequence[float]) -> "Segment":
+        """The cubic Bézier curve from ``a`` to ``b`` with inner control points ``c1``, ``c2``."""
         return cls((P(*a), P(*c1), P(*c2), P(*b)))
 
     @property
     def is_line(self) -> bool:
+        """The segment is a straight line (two control points)."""
         return len(self.ctrl) == 2
 
     @property
     def start(self) -> np.ndarray:
+        """The first point."""
         return self.ctrl[0]
 
     @property
     def end(self) -> np.ndarray:
+        """The last point."""
         return self.ctrl[-1]
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: ArrayLike) -> np.ndarray:
+        """Points at parameters ``t`` in [0, 1]: shape (n, 2) float."""
         t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
         c = self.ctrl
         if self.is_line:
             return (1 - t) * c[0] + t * c[1]
         return ((1 - t) ** 3) * c[0] + 3 * ((1 - t) ** 2) * t * c[1] + 3 * (1 - t) * t * t * c[2] + t ** 3 * c[3]
 
-    def derivative(self, t) -> np.ndarray:
+    def derivative(self, t: ArrayLike) -> np.ndarray:
+        """First derivatives at parameters ``t``: shape (n, 2) float."""
         t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
         c = self.ctrl
         if self.is_line:
@@ -73,6 +130,7 @@ class Segment:
 
     @property
     def length(self) -> float:
+        """Arc length (mm)."""
         if self.is_line:
             return float(np.hypot(*(self.ctrl[1] - self.ctrl[0])))
         edges = np.linspace(0.0, 1.0, 9)
@@ -90,23 +148,31 @@ class Segment:
         return self(np.linspace(0.0, 1.0, n))
 
 
-@dataclass(frozen=True)
-class Path:
-    """Connected segments, end of one at the start of the next."""
+@dataclass(frozen=True, eq=False)
+class Path(ArrayValued):
+    """Connected segments, end of one at the start of the next.
+
+    Attributes:
+        segments: the segments in order.
+        closed: the last segment ends at the first one's start.
+    """
 
     segments: tuple[Segment, ...]
     closed: bool = False
 
     @property
     def length(self) -> float:
+        """Arc length (mm)."""
         return float(sum(s.length for s in self.segments))
 
     @property
     def start(self) -> np.ndarray:
+        """The first point."""
         return self.segments[0].start
 
     @property
     def end(self) -> np.ndarray:
+        """The last point."""
         return self.segments[-1].end
 
     def polyline(self, step_mm: float = 0.5) -> np.ndarray:
@@ -125,7 +191,8 @@ class Path:
         return max((float(np.hypot(*(a.end - b.start))) for a, b in zip(segs[:-1], segs[1:])), default=0.0)
 
 
-def smooth_through(points, start_tangent=None, end_tangent=None, tension: float = 1.0 / 3.0) -> list[Segment]:
+def smooth_through(points: Sequence[Sequence[float]], start_tangent: Sequence[float] | None = None,
+                   end_tangent: Sequence[float] | None = None, tension: float = 1.0 / 3.0) -> list[Segment]:
     """Cubic Bézier segments through ``points`` with continuous tangents
     (Catmull-Rom directions), the first and last tangent directions imposed
     where given: the curve leaves the first point along ``start_tangent`` and
@@ -160,6 +227,19 @@ def point_along(path: Path, distance: float) -> tuple[np.ndarray, np.ndarray]:
             return s(t)[0], s.tangent(t)
         left -= L
     raise ValueError("empty path")
+
+
+def arc_length_to(path: Path, q: ArrayLike) -> float:
+    """Arc length along a path to its point nearest ``q`` (on a 0.25 mm polyline)."""
+    pts = path.polyline(0.25)
+    k = int(np.argmin(np.linalg.norm(pts - np.asarray(q), axis=1)))
+    return float(np.sum(np.linalg.norm(np.diff(pts[: k + 1], axis=0), axis=1)))
+
+
+def left_normal(a: ArrayLike, b: ArrayLike) -> np.ndarray:
+    """Unit normal to the left of the direction ``a`` -> ``b``, shape (2,) float."""
+    u = unit(np.asarray(b) - np.asarray(a))
+    return P(-u[1], u[0])
 
 
 def _param_at(s: Segment, d: float) -> float:

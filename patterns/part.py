@@ -1,24 +1,28 @@
 """A pattern piece: named points, a closed outline, darts, notches, a grainline
 and a label, and the measurements and options it was drafted from (in the
-manner of FreeSewing's parts)."""
+manner of FreeSewing's parts).
+
+Pieces, darts and notches compare by value (arrays element by element), so
+two drafts of the same measurements are equal."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .geometry import Path, polygon_area
+from .geometry import ArrayValued, Path, Segment, polygon_area
 
 
-@dataclass(frozen=True)
-class Dart:
+@dataclass(frozen=True, eq=False)
+class Dart(ArrayValued):
     """A dart: two legs from the edge to the apex.
 
     Attributes:
         name: e.g. "shoulder_dart".
-        leg_a, leg_b: where the dart's legs meet the outline.
-        apex: the dart's point.
+        leg_a, leg_b: where the dart's legs meet the outline, shape (2,) float (mm).
+        apex: the dart's point, shape (2,) float (mm).
     """
 
     name: str
@@ -38,37 +42,55 @@ class Dart:
 
     @property
     def angle_deg(self) -> float:
+        """Angle between the legs at the apex (degrees)."""
         a, b = self.leg_a - self.apex, self.leg_b - self.apex
         c = a @ b / (np.hypot(*a) * np.hypot(*b))
         return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
 
+    def moved(self, offset: np.ndarray) -> Dart:
+        """The dart translated by ``offset`` (shape (2,) float)."""
+        return replace(self, leg_a=self.leg_a + offset, leg_b=self.leg_b + offset, apex=self.apex + offset)
 
-@dataclass(frozen=True)
-class Notch:
-    """A balance notch: a point on the outline and the inward direction of its cut."""
+
+@dataclass(frozen=True, eq=False)
+class Notch(ArrayValued):
+    """A balance notch: a point on the outline and the inward direction of its cut.
+
+    Attributes:
+        name: e.g. "side".
+        point: on the outline, shape (2,) float (mm).
+        inward: unit direction of the cut into the piece, shape (2,) float.
+        depth_mm: length of the cut (mm).
+    """
 
     name: str
     point: np.ndarray
     inward: np.ndarray
     depth_mm: float = 6.0
 
+    def moved(self, offset: np.ndarray) -> Notch:
+        """The notch translated by ``offset`` (shape (2,) float)."""
+        return replace(self, point=self.point + offset)
 
-@dataclass(frozen=True)
-class Part:
-    """One pattern piece, net (sew line) geometry in mm.
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Part(ArrayValued):
+    """One pattern piece, net (sew line) geometry in mm; built with keywords only.
 
     Attributes:
         name: piece name, e.g. "back".
         outline: the closed sew line, counter-clockwise.
         edges: the named edges of the outline (``{"side_seam": Path, ...}``).
-        points: named construction points.
+        points: named construction points, each shape (2,) float.
         darts: the piece's darts.
         notches: balance notches.
-        grainline: (start, end) of the grainline.
-        label: title lines (piece, subject, quantity, date) and their anchor.
-        quantity: how many to cut; on_fold: cut with the centre line on a fold.
+        grainline: (start, end) of the grainline, or None.
+        label: title lines (piece, subject, quantity, date).
+        label_anchor: where the label's first line starts, or None.
+        quantity: how many to cut.
+        on_fold: cut with the centre line on a fold.
         measurements: the measurement IDs the piece was drafted from.
-        options: the drafting options used.
+        options: the drafting options used (``{name: value}``).
     """
 
     name: str
@@ -83,10 +105,10 @@ class Part:
     quantity: int = 1
     on_fold: bool = False
     measurements: tuple[str, ...] = ()
-    options: dict = field(default_factory=dict)
+    options: dict[str, float] = field(default_factory=dict)
 
     def polygon(self, step_mm: float = 0.5) -> np.ndarray:
-        """The outline flattened to a polygon (counter-clockwise)."""
+        """The outline flattened to a polygon (counter-clockwise), shape (n, 2) float."""
         p = self.outline.polyline(step_mm)
         return p if polygon_area(p) > 0 else p[::-1]
 
@@ -97,7 +119,8 @@ class Part:
 
     def cut_polygon(self, seam_allowance_mm: float = 0.0, step_mm: float = 0.5) -> np.ndarray:
         """The cutting line: the outline offset outward by the seam allowance
-        (mitred corners); the outline itself when the allowance is 0."""
+        (mitred corners); the outline itself when the allowance is 0.
+        Shape (n, 2) float, counter-clockwise."""
         p = self.polygon(step_mm)
         if seam_allowance_mm <= 0:
             return p
@@ -115,22 +138,20 @@ class Part:
         return bool(g.is_valid and g.exterior.is_simple and g.area > 0)
 
     def bounds(self, seam_allowance_mm: float = 0.0) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) of the cutting line (mm)."""
         p = self.cut_polygon(seam_allowance_mm)
         return float(p[:, 0].min()), float(p[:, 1].min()), float(p[:, 0].max()), float(p[:, 1].max())
 
-    def moved(self, offset) -> "Part":
+    def moved(self, offset: ArrayLike) -> Part:
         """The piece translated by ``offset`` (for laying pieces out side by side)."""
-        from .geometry import Segment
-
         o = np.asarray(offset, dtype=float)
 
         def mp(path: Path) -> Path:
             return Path(tuple(Segment(tuple(c + o for c in s.ctrl)) for s in path.segments), path.closed)
 
-        return Part(self.name, mp(self.outline), {k: mp(v) for k, v in self.edges.items()},
-                    {k: v + o for k, v in self.points.items()},
-                    tuple(Dart(d.name, d.leg_a + o, d.leg_b + o, d.apex + o) for d in self.darts),
-                    tuple(Notch(n.name, n.point + o, n.inward, n.depth_mm) for n in self.notches),
-                    None if self.grainline is None else (self.grainline[0] + o, self.grainline[1] + o),
-                    self.label, None if self.label_anchor is None else self.label_anchor + o,
-                    self.quantity, self.on_fold, self.measurements, dict(self.options))
+        return replace(self, outline=mp(self.outline), edges={k: mp(v) for k, v in self.edges.items()},
+                       points={k: v + o for k, v in self.points.items()},
+                       darts=tuple(d.moved(o) for d in self.darts), notches=tuple(n.moved(o) for n in self.notches),
+                       grainline=None if self.grainline is None else (self.grainline[0] + o, self.grainline[1] + o),
+                       label_anchor=None if self.label_anchor is None else self.label_anchor + o,
+                       options=dict(self.options))

@@ -5,12 +5,16 @@ is imported only here."""
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from .bodice import Block
 from .layout import laid_out
 
+if TYPE_CHECKING:
+    from build123d import Face
 
-def piece_faces(block: Block) -> list:
+
+def piece_faces(block: Block) -> list[Face]:
     """build123d faces of the laid-out pieces (z = 0), labelled with their names."""
     from build123d import Edge, Face, Wire
 

@@ -1,6 +1,9 @@
-"""The bodice block: geometric checks of the draft, and every export read back
-by a second reader (ezdxf and npm dxf-parser for DXF, OCP for STEP, pypdf for
-PDF, an XML parser for SVG)."""
+"""The bodice block: geometric checks of the draft, the pieces' contracts, and
+every export read back by a second reader (ezdxf and npm dxf-parser for DXF,
+OCP for STEP, pypdf for PDF, an XML parser for SVG).
+
+The block is drafted from the measurement dicts in tests/data (made by
+tests/data/make_measurements.py); only the last test runs a scan end to end."""
 
 import json
 import shutil
@@ -12,17 +15,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from landmarks import find_landmarks, measure
-from patterns import AAMA_LAYERS, BlockError, BlockOptions, draft_block, laid_out, to_svg, write_aama, write_plain
+from patterns import (AAMA_LAYERS, BlockError, BlockOptions, Dart, Notch, Part, draft_block, laid_out, to_svg,
+                      write_aama, write_plain)
 from patterns.drawing import tiles, write_pdf, write_pdf_tiled
-from surfacing import prepare_scan
 
 NODE_DIR = Path(__file__).parent / "node"
+DATA_DIR = Path(__file__).parent / "data"
+SAMPLES = ("female_thin", "female_average", "female_high_bmi")
 
 
-@pytest.fixture(scope="module")
-def values(sample_paths):
-    return {p.stem: measure(find_landmarks(prepare_scan(p))).flat() for p in sample_paths}
+@pytest.fixture(scope="session")
+def values() -> dict[str, dict[str, float | None]]:
+    """``{sample: {measurement_id: value}}`` of the three sample bodies."""
+    return {s: json.loads((DATA_DIR / f"measurements_{s}.json").read_text())["measurements"] for s in SAMPLES}
 
 
 @pytest.fixture(scope="module")
@@ -38,6 +43,24 @@ def _angle(u, v) -> float:
 def _perimeter(p: np.ndarray, closed: bool = True) -> float:
     q = np.vstack([p, p[:1]]) if closed else p
     return float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum())
+
+
+def _assert_truetype_fonts(path: Path) -> None:
+    """Every font of the PDF is TrueType and embedded, none is Type 3."""
+    from pypdf import PdfReader
+
+    assert b"/Type3" not in path.read_bytes()
+    fonts = []
+    for page in PdfReader(path).pages:
+        res = page["/Resources"]
+        fonts += [f.get_object() for f in res["/Font"].values()] if "/Font" in res else []
+    assert fonts, path
+    for font in fonts:
+        # matplotlib writes Type 42 as a Type0 font over one TrueType CIDFont (CIDFontType2)
+        inner = [d.get_object() for d in font.get("/DescendantFonts", [])] or [font]
+        assert font["/Subtype"] != "/Type3" and all(f["/Subtype"] != "/Type3" for f in inner), path
+        assert font["/Subtype"] == "/TrueType" or [f["/Subtype"] for f in inner] == ["/CIDFontType2"], path
+        assert all("/FontFile2" in f["/FontDescriptor"] for f in inner), path  # the TrueType program embedded
 
 
 def test_outlines_are_valid_closed_and_counter_clockwise(blocks):
@@ -123,6 +146,45 @@ def test_missing_measurements_and_bad_options_are_clear():
         draft_block({"waist_girth": 700.0})
     with pytest.raises(BlockError, match="non-negative"):
         BlockOptions(bust_ease_mm=-5.0)
+
+
+def test_block_drafts_from_any_mapping(blocks, values):
+    from types import MappingProxyType
+
+    b = draft_block(MappingProxyType(values["female_thin"]), subject="female_thin")
+    assert b == blocks["female_thin"]
+    assert b.measurements == {k: values["female_thin"][k] for k in b.measurements}
+
+
+def test_unknown_part_is_a_key_error_naming_the_parts(blocks):
+    b = blocks["female_average"]
+    with pytest.raises(KeyError, match=r"'sleeve'.*back, front"):
+        b.part("sleeve")
+    assert b.part("front") is b.parts[1]
+
+
+def test_part_is_built_with_keywords_only(blocks):
+    back = blocks["female_average"].part("back")
+    with pytest.raises(TypeError):
+        Part(back.name, back.outline, back.edges, back.points)  # type: ignore[misc]
+    p = Part(name="copy", outline=back.outline, edges=back.edges, points=back.points)
+    assert p.darts == () and p.quantity == 1 and not p.on_fold and p.grainline is None
+
+
+def test_darts_notches_and_parts_compare_by_value(blocks, values):
+    back = blocks["female_average"].part("back")
+    shoulder, waist = back.darts
+    assert shoulder == Dart(shoulder.name, shoulder.leg_a.copy(), shoulder.leg_b.copy(), shoulder.apex.copy())
+    assert shoulder != waist and shoulder != Dart(shoulder.name, shoulder.leg_a, shoulder.leg_b, shoulder.apex + 1.0)
+    assert shoulder != "shoulder_dart"
+    n = back.notches[0]
+    assert n == Notch(n.name, n.point.copy(), n.inward.copy(), n.depth_mm) and n != back.notches[1]
+    assert len({shoulder, waist, Dart(shoulder.name, shoulder.leg_a, shoulder.leg_b, shoulder.apex)}) == 2
+    # a piece moved by nothing is the same piece; moved, it is another; two drafts are equal
+    assert back.moved((0.0, 0.0)) == back and back.moved((0.0, 0.0)) is not back
+    assert back.moved((10.0, 0.0)) != back and back != blocks["female_average"].part("front")
+    again = draft_block(values["female_average"], subject="female_average").part("back")
+    assert again == back and hash(again) == hash(back)
 
 
 def test_aama_dxf_reads_back_in_ezdxf_and_dxf_parser(blocks, tmp_path):
@@ -232,7 +294,10 @@ def test_pdf_pages_are_one_to_one_and_a4(blocks, tmp_path):
 
     from patterns.layout import extent
 
+    import matplotlib
+
     b = blocks["female_average"]
+    fonttype = matplotlib.rcParams["pdf.fonttype"]
     write_pdf(b, tmp_path / "b.pdf")
     page = PdfReader(tmp_path / "b.pdf").pages[0]
     x0, y0, x1, y1 = extent(laid_out(b))
@@ -244,6 +309,9 @@ def test_pdf_pages_are_one_to_one_and_a4(blocks, tmp_path):
     for pg in rd.pages:
         assert float(pg.mediabox.width) == pytest.approx(595.28, abs=0.1)
         assert float(pg.mediabox.height) == pytest.approx(841.89, abs=0.1)
+    for f in ("b.pdf", "a4.pdf"):
+        _assert_truetype_fonts(tmp_path / f)
+    assert matplotlib.rcParams["pdf.fonttype"] == fonttype  # set while writing, not globally
 
 
 def test_cli_block_from_measurements_and_run(tmp_path, average_path):
@@ -253,6 +321,8 @@ def test_cli_block_from_measurements_and_run(tmp_path, average_path):
     for name in ("landmarks.json", "measurements.json", "female_average.smis", "freesewing.json", "block_aama.dxf",
                  "block.dxf", "block.step", "block.svg", "block.pdf", "block_a4.pdf", "block.json"):
         assert (tmp_path / "r" / name).is_file(), name
+    for name in ("block.pdf", "block_a4.pdf"):
+        _assert_truetype_fonts(tmp_path / "r" / name)
     p = subprocess.run([sys.executable, "-m", "scanblock.cli", "block", str(tmp_path / "r" / "measurements.json"),
                         "--out", str(tmp_path / "b"), "--format", "svg,dxf", "--option", "bust_ease_mm=80"],
                        capture_output=True, text=True)

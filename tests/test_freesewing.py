@@ -1,5 +1,8 @@
 """The FreeSewing measurement set drafts the @freesewing/bella bodice block
-(Node, tests/node), and the draft has the measured sizes."""
+(Node, tests/node), and the draft has the measured sizes.
+
+The sets are made from the measurement dicts in tests/data (made by
+tests/data/make_measurements.py), without processing a scan."""
 
 import json
 import shutil
@@ -8,11 +11,18 @@ from pathlib import Path
 
 import pytest
 
-from landmarks import find_landmarks, measure
-from scanblock.files import freesewing_set as to_freesewing
-from surfacing import prepare_scan
+from landmarks import CATALOGUE
+from patterns import to_freesewing
 
 NODE_DIR = Path(__file__).parent / "node"
+DATA_DIR = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="session")
+def sample_measurements() -> dict[str, dict]:
+    """``{sample: {"source": scan path, "measurements": {id: value}}}`` of two sample bodies."""
+    return {s: json.loads((DATA_DIR / f"measurements_{s}.json").read_text())
+            for s in ("female_thin", "female_high_bmi")}
 
 
 def _draft(tmp_path, fs: dict) -> dict:
@@ -27,10 +37,10 @@ def _draft(tmp_path, fs: dict) -> dict:
 
 
 @pytest.mark.parametrize("name", ["female_thin", "female_high_bmi"])
-def test_bella_drafts_from_the_measurement_set(tmp_path, sample_paths, name):
-    path = next(p for p in sample_paths if p.stem == name)
-    ms = measure(find_landmarks(prepare_scan(path)))
-    fs = to_freesewing(ms)
+def test_bella_drafts_from_the_measurement_set(tmp_path, sample_measurements, name):
+    values, source = sample_measurements[name]["measurements"], sample_measurements[name]["source"]
+    fs = to_freesewing(values, CATALOGUE, source)
+    assert fs["name"] == name
     m = fs["measurements"]
     out = _draft(tmp_path, fs)
     assert out["errors"] == []
@@ -38,12 +48,12 @@ def test_bella_drafts_from_the_measurement_set(tmp_path, sample_paths, name):
     opt = out["options"]
     back, front = out["parts"]["bella.back"]["points"], out["parts"]["bella.frontSideDart"]["points"]
     # the draft is made of our measurements, in mm: each check is one of Bella's construction rules
-    assert back["cbWaist"][1] - back["hps"][1] == pytest.approx(ms.value("side_neck_to_waist_back"), abs=0.1)
+    assert back["cbWaist"][1] - back["hps"][1] == pytest.approx(values["side_neck_to_waist_back"], abs=0.1)
     assert back["shoulder"][0] == pytest.approx(
-        ms.value("shoulder_to_shoulder") * (1 + opt["shoulderToShoulderEase"]) / 2, abs=0.1)
-    assert front["bust"][0] == pytest.approx(ms.value("bust_span") / 2 * (1 + opt["bustSpanEase"]), abs=0.1)
-    assert front["bust"][1] - front["hps"][1] == pytest.approx(ms.value("side_neck_to_bust"), abs=0.1)
-    assert front["cfHem"][1] - front["hps"][1] == pytest.approx(ms.value("side_neck_to_waist_front"), abs=0.5)
+        values["shoulder_to_shoulder"] * (1 + opt["shoulderToShoulderEase"]) / 2, abs=0.1)
+    assert front["bust"][0] == pytest.approx(values["bust_span"] / 2 * (1 + opt["bustSpanEase"]), abs=0.1)
+    assert front["bust"][1] - front["hps"][1] == pytest.approx(values["side_neck_to_bust"], abs=0.1)
+    assert front["cfHem"][1] - front["hps"][1] == pytest.approx(values["side_neck_to_waist_front"], abs=0.5)
     # the block goes round the body: half the bust line of back + front is within
     # 12 % of half the chest with Bella's ease
     half = back["bustSide"][0] + front["bustSide"][0] - front["cfBust"][0]
