@@ -18,12 +18,15 @@ from __future__ import annotations
 import contextlib
 import csv
 import glob
+import multiprocessing as mp
 import io
 import json
 import os
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import as_completed as done_first
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -250,8 +253,6 @@ def _results(todo: list[tuple[str, Path]], options: BatchOptions, workers: int, 
         for name, p in todo:
             yield name, process_scan(str(p), options)
         return
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed as done_first
 
     # fork where the platform has it: workers start at once with everything imported
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() and sys.platform == "linux" else "spawn")

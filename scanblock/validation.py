@@ -13,6 +13,7 @@ ISO tolerance; others take ``default_tolerance_mm`` unless given one.
 from __future__ import annotations
 
 import csv
+import html
 import math
 import os
 import re
@@ -215,7 +216,6 @@ def to_csv(rows: list[Row]) -> str:
 
 def to_html(rows: list[Row], plots: list[str], title: str = "Validation") -> str:
     """A small self-contained HTML page: the table and the Bland-Altman plots."""
-    import html
 
     head = "".join(f"<th>{html.escape(h)}</th>" for h in HEADER)
     body = []

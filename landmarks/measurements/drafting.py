@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from surfacing import Plane
+
 from ..body import points_at
 from .catalogue import Missing, Taken, measurement
 from .paths import arc_between, nearest_loop_curve
@@ -149,9 +151,6 @@ def bust_dart_angle(ctx):
     point at front mid-axilla level down to the bust point and the line from the
     bust point down to the profile's point at waist level (180 deg minus the
     angle at the bust point); a flat pattern needs a dart of this angle there."""
-    from surfacing import Plane
-
-
     w = float(ctx.p("back_waist")[2])
 
     def side(s):

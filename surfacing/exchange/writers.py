@@ -15,13 +15,13 @@ import numpy as np
 
 from ..errors import ParameterError
 from .document import CadDocument
+from .occ import to_occ_edge, to_occ_face
+from .rhino import to_rhino_curve, to_rhino_surface
 
 
 def _shapes(doc: CadDocument):
     """build123d shapes with labels: vertices, edges, faces."""
     from build123d import Edge, Face, Vertex
-
-    from .occ import to_occ_edge, to_occ_face
 
     verts = []
     for p in doc.points:
@@ -121,8 +121,6 @@ def write_3dm(doc: CadDocument, path: str | os.PathLike) -> None:
     """Rhino .3dm (version 7): named points, NURBS curves and surfaces and
     meshes on their layers, the model units set to ``doc.units``."""
     import rhino3dm
-
-    from .rhino import to_rhino_curve, to_rhino_surface
 
     model = rhino3dm.File3dm()
     model.Settings.ModelUnitSystem = {"mm": rhino3dm.UnitSystem.Millimeters, "cm": rhino3dm.UnitSystem.Centimeters,
