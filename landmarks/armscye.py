@@ -1,39 +1,14 @@
 """Shoulder, axilla, axilla folds and mid-axilla points (Table 1, points 4-9).
 
-* Temporary axilla: the highest stack section in which the arm is still a
-  loop of its own; the point halfway across the gap between arm and torso.
-* Shoulder point: the average of the highest points of three sagittal sections
-  just lateral of the temporary axilla (the closed curves of the shoulder
-  area), put back on the surface straight below/above on the middle section.
-  The sections move outward as the arm hangs closer to the body: adducting
-  the arm moves the armpit in under a shoulder that stays put.
-* Armscye curve: the section by the plane through the temporary axilla and
-  the shoulder point that contains the front-back (y) direction.
-* Axilla: the lowest point of the armscye curve under the arm (a local minimum
-  of height, not medial of the temporary axilla by more than
-  ``axilla_medial_mm``: below the armpit the tilted plane runs into the side of
-  the torso; nor more than ``axilla_below_temporary_mm`` below it, where noise
-  or a scanner hole lets the plane run on down the torso side).
-* Front / back axilla folds: transverse lines across the armscye curve every
-  2 mm upward from the axilla.  The study takes the front and back ends of the
-  first line less than 0.8 mm longer than the one below (``fold_mode =
-  "width"``).  Chosen here by default (``"ends"``): each end is followed on its
-  own, and the front (back) fold is the first front (back) end that moves
-  forward (backward) by less than half of 0.8 mm; the front fold of a body is
-  lower than its back fold, and one line cannot have both.  Either way the
-  growth must stay small on ``fold_confirm_steps`` (2) lines in a row, so a
-  dent or a scanner hole just above the armpit does not end the search.
-  The back end's growth is measured relative to the body's lean
-  (``fold_back_reference = "back_line"``): the slope of the centre back below
-  the armpit less that of an upright body.  The study's lines are horizontal,
-  so on a body leaning forward the back of the armscye runs forward with
-  height and its growth falls below the limit too early.
-* Front / back mid-axilla points: on the armscye curve at half the height
-  between the shoulder point and the front / back fold.
-
-Choices made here: the temporary-axilla gap and the lateral offsets of the
-shoulder sections are named parameters; "the front and back recessed points"
-of a transverse line are its two ends on the armscye curve.
+The study's armscye steps on one side of the body: the temporary axilla (the
+highest stack section holding the arm as a loop of its own, the point halfway
+across the arm-torso gap); the shoulder point from the highest points of three
+sagittal sections lateral of it; the armscye curve, the section by the plane
+through the temporary axilla and the shoulder point holding the front-back
+direction; the axilla, its lowest point under the arm; the front and back
+axilla folds on transverse lines across it upward from the axilla; and the
+mid-axilla points at half the height between shoulder point and fold.  The
+choices made here and why: ``docs/method.md``.
 """
 
 from __future__ import annotations

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from surfacing import CadCurve, CadDocument, CadMesh, CadPoint, CadSurface, Plane, SectionCurve
+from surfacing.params import Params, nested, param
 from surfacing.surface import MIN_SECTIONS, BSplineSurface, SurfaceParams, surface_between
 
 from .finder import LandmarkResult
@@ -41,20 +42,20 @@ def landmark_layer(lid: str) -> str:
 
 
 @dataclass(frozen=True)
-class BodySurfaceParams:
+class BodySurfaceParams(Params):
     """Where the torso and neck surfaces start and stop.
 
     Attributes:
         arm_cut_below_axilla_mm: the arms are cut off at the armscye planes
-            from this far below the axilla up.
+            from this far below the axilla up, mm.
         neck_above_min_girth_mm: the neck surface stops this far above the
-            minimum neck girth (below the jaw).
+            minimum neck girth (below the jaw), mm.
         surface: the lofting parameters.
     """
 
-    arm_cut_below_axilla_mm: float = 40.0
-    neck_above_min_girth_mm: float = 15.0
-    surface: SurfaceParams = SurfaceParams()
+    arm_cut_below_axilla_mm: float = param(40.0, ge=0.0, le=300.0)
+    neck_above_min_girth_mm: float = param(15.0, ge=0.0, le=200.0)
+    surface: SurfaceParams = nested(SurfaceParams)
 
 
 def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfaceParams()) -> dict[str, BSplineSurface]:

@@ -30,11 +30,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
-from surfacing import ParameterError
+from surfacing.params import Params, param, spec_of
 
 from .corrections import FACTORS, CorrectionRule, Profile
 from .neck import DEVIATION_SETS, deviation_sweep
-from .paramfile import toml_value as q
+from .paramfile import toml_text
+from .params import NeckParams
 
 #: Groupings a landmark's offsets may follow by default ("all": one offset for
 #: every body): the study's factors.  "arms" (arm gap, ours) can be added with
@@ -42,91 +43,50 @@ from .paramfile import toml_value as q
 GROUPINGS = ("all", "bmi", "neck", "shoulder", "upper_body")
 
 
+#: The range of the girth deviation: the values calibration records must be
+#: ones a profile's parameter rule may set.
+_DEVIATION = spec_of(NeckParams, "girth_deviation")
+
+
 @dataclass(frozen=True)
-class CalibrationParams:
+class CalibrationParams(Params):
     """Thresholds of :func:`calibrate`.
 
     Attributes:
         min_group_n: a group needs this many bodies to get an offset of its own.
         max_p: an offset is kept only where the paired t-test p of its group's
-            mean difference is below this (the study: 0.05).
-        min_offset_mm: ...and the offset is at least this large.
+            mean difference is below this (the study: 0.05)...
+        min_offset_mm: ...and the offset is at least this large, mm.
         deviation_grid: the girth deviations (step 3 of the neck) whose back
             and side neck heights :func:`landmarks.neck.deviation_sweep`
-            records for calibration (the study: 0.09, thin group 0.11).  It
-            reaches 0.49: the side neck points' best value lies beyond 0.25.
-            On the 50 test scans, with offsets per BMI group, their
-            residual SD is 2.8 mm at 0.25 and 1.4-1.6 mm anywhere from 0.37
-            to 0.57 (the lowest section within such a deviation is the last
-            one above the shoulders: 34-101 mm below the minimum section),
-            and the neck-forward bodies' mean -0.1 to -2.3 mm there against
-            +3.9 at 0.25.
+            records for calibration (the study: 0.09, thin group 0.11).
         parameter_min_gain: a parameter value replaces the one the landmarks
             were found with only where it lowers the held-out squared error of
             the landmarks it moves by at least this fraction.
         back_neck_max_deviation: a point set holding the back neck point takes
             no girth deviation above this (the side neck points alone may).
-            Further down, the section of a heavy neck whose girth grows
-            slowly lies far below the cervicale: on the 50 test scans,
-            calibrated without the body under test, the one fold without the
-            heavy body leaning its neck forward chose 29 % (its held-out error
-            6 % below 17 %'s), which put that body's back neck at -16 mm
-            (-8 at 17 %); with every body, 17 % is clearly best (230 against
-            413-439 mm^2 summed at 25-29 %).
         second_grouping_min_gain: after a landmark's best grouping, a second
-            one (offsets added to the first's, as the study corrects by BMI for
-            some points and by posture for others) is kept only where it lowers
+            one (its offsets added to the first's) is kept only where it lowers
             the held-out squared error of what the first leaves by at least
-            this fraction (1: never).  Stricter than ``parameter_min_gain``:
-            the first grouping's offsets were fitted with every body, so this
-            held-out error is a little optimistic.
-        groupings: the groupings a landmark's offsets may follow.  Adding
-            "arms" (arms close / apart) is left to the user: on the 50 test
-            scans, calibrated without the body under test, it took the arms
-            touching bodies' shoulder from +3.3 to +1.3 mm but cost the
-            shoulder-slope groups more than that (cells meeting the target 260
-            -> 256 of 308).
+            this fraction (1: never).
+        groupings: the groupings a landmark's offsets may follow (:data:`GROUPINGS`;
+            "arms", arms close / apart, can be added).
         tune_together: one value of a tunable parameter for every point it
             moves, as the study's thin-group 11 % moved the back and side neck
-            points together (the side neck points then lie on the neck line
-            through the back neck point's section).  Default: one value per
-            point set of :data:`TUNABLE` (the back neck; the two side neck
-            points), each chosen on its own held-out error.  On the 50 test
-            scans, calibrated without the body under test, the back neck took
-            17 % instead of the joint 25 % and its SD fell from 2.9 to 2.4 mm
-            (heavy group 5.1 -> 3.9, neck forward 8.5 -> 4.1), and the side
-            neck points 41 %.  Tuned together, the set holds the back neck, so
-            ``back_neck_max_deviation`` bounds all three.
+            points together; default: one value per point set of :data:`TUNABLE`.
     """
 
-    min_group_n: int = 3
-    max_p: float = 0.05
-    min_offset_mm: float = 1.0
-    deviation_grid: tuple[float, ...] = (0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25,
-                                          0.29, 0.33, 0.37, 0.41, 0.45, 0.49)
-    parameter_min_gain: float = 0.1
-    back_neck_max_deviation: float = 0.25
-    second_grouping_min_gain: float = 0.25
-    groupings: tuple[str, ...] = GROUPINGS
-    tune_together: bool = False
-
-    def __post_init__(self) -> None:
-        if not self.groupings or any(g not in FACTORS for g in self.groupings):
-            raise ParameterError(f"groupings must be some of {', '.join(FACTORS)}, got {self.groupings}")
-        if self.min_group_n < 2:
-            raise ParameterError(f"min_group_n must be at least 2, got {self.min_group_n}")
-        if not 0 < self.max_p <= 1:
-            raise ParameterError(f"max_p must be in (0, 1], got {self.max_p}")
-        if not self.deviation_grid or len(set(self.deviation_grid)) != len(self.deviation_grid):
-            raise ParameterError(f"deviation_grid needs distinct values, got {self.deviation_grid}")
-        if any(not 0 < v < 1 for v in self.deviation_grid):
-            raise ParameterError(f"deviation_grid values must be in (0, 1), got {self.deviation_grid}")
-        if not self.back_neck_max_deviation > 0:  # also NaN
-            raise ParameterError(f"back_neck_max_deviation must be positive, got {self.back_neck_max_deviation}")
-        if not 0 <= self.parameter_min_gain < 1:
-            raise ParameterError(f"parameter_min_gain must be in [0, 1), got {self.parameter_min_gain}")
-        if not 0 <= self.second_grouping_min_gain <= 1:
-            raise ParameterError(f"second_grouping_min_gain must be in [0, 1], got {self.second_grouping_min_gain}")
+    min_group_n: int = param(3, ge=2, le=1000)
+    max_p: float = param(0.05, gt=0.0, le=1.0)
+    min_offset_mm: float = param(1.0, ge=0.0, le=100.0)
+    deviation_grid: tuple[float, ...] = param((0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25,
+                                               0.29, 0.33, 0.37, 0.41, 0.45, 0.49),
+                                              ge=_DEVIATION.ge, le=_DEVIATION.le, min_length=1, distinct=True)
+    parameter_min_gain: float = param(0.1, ge=0.0, lt=1.0)
+    back_neck_max_deviation: float = param(0.25, gt=0.0, le=1.0)
+    second_grouping_min_gain: float = param(0.25, ge=0.0, le=1.0)
+    groupings: tuple[str, ...] = param(GROUPINGS, choices=FACTORS, min_length=1)
+    tune_together: bool = param(False)
 
 
 @dataclass(frozen=True)
@@ -350,16 +310,15 @@ def _choose_value(samples: list[Sample], par: str, moved: tuple[str, ...], param
 
 def profile_to_toml(profile: Profile) -> str:
     """The profile as a TOML file that :func:`landmarks.load_profile` reads."""
-    lines = [f"name = {q(profile.name)}", f"description = {q(profile.description)}", ""]
+    rules = []
     for r in profile.rules:
-        lines += ["[[correction]]", f"factor = {q(r.factor)}", f"group = {q(r.group)}",
-                  "landmarks = [" + ", ".join(q(x) for x in r.landmarks) + "]"]
+        rule: dict[str, object] = {"factor": r.factor, "group": r.group, "landmarks": list(r.landmarks)}
         if r.offset_mm is not None:
-            lines.append("offset_mm = [" + ", ".join(repr(float(x)) for x in r.offset_mm) + "]")
+            rule["offset_mm"] = [float(x) for x in r.offset_mm]
         else:
-            lines += [f"parameter = {q(str(r.parameter))}", f"value = {r.value!r}"]
-        lines.append("")
-    return "\n".join(lines)
+            rule.update(parameter=str(r.parameter), value=float(r.value))
+        rules.append(rule)
+    return toml_text({"name": profile.name, "description": profile.description, "correction": rules})
 
 
 def apply_heights(profile: Profile, groups: dict, measured: dict, variants: dict | None = None) -> dict:

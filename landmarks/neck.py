@@ -1,40 +1,15 @@
 """Neck points (study: neck steps 1-6, Table 1 points 1-3).
 
-1. Horizontal sections 150-350 mm below the head top every 2 mm: the one with
-   the smallest girth.
-2. Sections through its centre tilted forward 1 deg at a time: the smallest
-   girth is the "minimum neck circumference".
-3. Back neck point: the back point of the lowest horizontal section whose girth
-   is within 9 % (thin group: 11 %) of the minimum neck circumference; its
-   left and right points are the temporary side neck points.
-4. Front neck point: the innermost point of the sagittal profile through the
-   front point of the minimum neck circumference.
-5. Side neck points: where the neck line crosses the plane at half the depth
-   between front and back neck points.
-6. The neck line: the back half of the step-3 section joined to the front half
-   of the section through the front neck and temporary side neck points.  The
-   side neck points are found on the surface curve of the half they lie on;
-   the neck line returned is a planar section of the scan: by the best-fit
-   plane of the front, back and temporary side points, else by the plane
-   through front and back neck holding the left-right direction, else by the
-   halves' best-fit plane, the first that is a closed loop around the neck of
-   a plausible girth (``neck_line_girth_range``); none otherwise.  It lies on
-   the surface, and near but not through the four points where the halves
-   are far from one plane.
-
-Choices the study leaves open, made here: the step-3 sections are horizontal
-(on the body's 2 mm stack); the "back point" and the front point of the
-minimum girth are where the curves cross the sagittal plane through the neck
-centre (the back of the neck is too flat for an extreme point to be stable);
-the "left/right points" are the extreme points along +-x; "innermost" is the
-point of the front profile deepest inside the profile's convex hull (the
-bottom of the hollow above the sternum, however the neck leans) within
-``front_window_mm`` below the step-2 front point, unless that point lies more
-than ``front_max_rise_mm`` above the window's most posterior point (a neck
-leaning forward over the chest, whose chord to the breast lifts the hull's
-deepest point up the neck): then the most posterior point.  The front profile is the
-part of the sagittal loop in front of its mid depth at each height: the base
-of a neck leaning far forward lies behind the centre of its upper part.
+The study's six neck steps on the body's sections: the minimum-girth
+horizontal section below the head top (1) and, tilting sections through its
+centre forward, the minimum neck circumference (2); the back neck point on the
+lowest horizontal section within the girth deviation of it, whose left and
+right points are the temporary side neck points (3); the front neck point, the
+innermost point of the sagittal profile below the minimum girth (4); the side
+neck points where the neck line crosses the plane at half the depth between
+front and back neck points (5); and the neck line, a planar section of the scan
+through the neck points (6).  The choices the study leaves open and why they
+were made: ``docs/method.md``.
 """
 
 from __future__ import annotations
@@ -43,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from surfacing import Plane, SectionCurve
+from surfacing import ParameterError, Plane, SectionCurve
 
 from .body import Body, extreme, flat_range, hull_edges, midline_points, run_order, side_points
 from .params import ConfidenceParams, NeckParams
@@ -298,7 +273,10 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
                 out[lid] = Landmark.at(lid, pt, "neck line at half the depth between front and back neck points")
             else:
                 out[lid] = Landmark.missing(lid, "the neck line does not reach mid depth on this side")
-    except (ValueError, AttributeError, np.linalg.LinAlgError) as exc:
+    except (ParameterError, np.linalg.LinAlgError) as exc:
+        # a degenerate neck line: the front and temporary side points in line (no
+        # plane through them), a half with fewer than 4 points to fit, or no
+        # best-fit plane; anything else is a bug and propagates
         for side in ("left", "right"):
             out[f"side_neck_{side}"] = Landmark.missing(f"side_neck_{side}", f"no neck line ({exc})")
     return NeckResult(out, best, neck_line, best_g, best_a, m)

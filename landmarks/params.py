@@ -1,8 +1,10 @@
-"""Every number of the landmark method, named, documented and overridable.
+"""Every number of the landmark method, named, documented, range-checked and overridable.
 
 Defaults follow the study (Table 1 and the numbered steps under Results); a
 user tunes them as the Grasshopper sliders were tuned, from a TOML file
-(``--config FILE``) or one by one (``--set neck.tilt_max_deg=25``).
+(``--config FILE``) or one by one (``--set neck.tilt_max_deg=25``).  Each
+field declares its range (:mod:`surfacing.params`); why each default has its
+value is in ``docs/parameters.md``.
 """
 
 from __future__ import annotations
@@ -13,225 +15,188 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 from surfacing import ParameterError
+from surfacing.params import Params, param, span
 
-from .paramfile import coerce, field_docs, parse_assignments, toml_value  # noqa: F401 (parse_assignments re-exported)
+from .paramfile import coerce, params_toml, parse_assignments  # noqa: F401 (parse_assignments re-exported)
 from .params_upper import ArmscyeParams, NeckParams  # noqa: F401 (re-exported)
 
 
 @dataclass(frozen=True)
-class StackParams:
+class StackParams(Params, group="stack"):
     """The horizontal stack every finder reads (crotch to head top).
 
     Attributes:
-        spacing_mm: distance between sections (study: 2 mm for the neck and
+        spacing_mm: distance between sections, mm (study: 2 for the neck and
             waist searches).
     """
 
-    spacing_mm: float = 2.0
-
-    def __post_init__(self) -> None:
-        if not self.spacing_mm > 0:
-            raise ParameterError(f"stack.spacing_mm must be positive, got {self.spacing_mm}")
+    spacing_mm: float = param(2.0, ge=0.5, le=20.0)
 
 
 @dataclass(frozen=True)
-class WaistParams:
+class WaistParams(Params, group="waist"):
     """Waist points (Table 1, 10-12).
 
     Attributes:
-        range_margin_mm: the search stops this far short of axilla and crotch.
+        range_margin_mm: the search stops this far short of axilla and crotch, mm.
         midline_x_mm: the back and front centre points are read where the
-            section crosses the mid-sagittal plane x = this.
+            section crosses the mid-sagittal plane x = this, mm.
         recess: "back_plane": the back waist is the deepest point below the
             plane resting on buttocks and shoulder blades; "minimum": the
             least posterior point of the back centre profile.
         back_plane_min_cos: hull edges whose outward normal points backward
             by more than this cosine can be the back plane.
         min_sections: fewer waist sections crossing the mid-sagittal plane
-            than this and the waist is missing.
+            than this and the waist is missing (the back centre profile is a
+            cubic B-spline).
     """
 
-    range_margin_mm: float = 40.0
-    midline_x_mm: float = 0.0
-    recess: str = "back_plane"
-    back_plane_min_cos: float = 0.5
-    min_sections: int = 8
-
-    def __post_init__(self) -> None:
-        if self.recess not in ("back_plane", "minimum"):
-            raise ParameterError("waist.recess must be 'back_plane' or 'minimum'")
-        if self.min_sections < 4:  # the back centre profile is a cubic B-spline
-            raise ParameterError(f"waist.min_sections must be at least 4, got {self.min_sections}")
-        if self.range_margin_mm < 0:
-            raise ParameterError(f"waist.range_margin_mm must be 0 or more, got {self.range_margin_mm}")
+    range_margin_mm: float = param(40.0, ge=0.0, le=300.0)
+    midline_x_mm: float = param(0.0, ge=-100.0, le=100.0)
+    recess: str = param("back_plane", choices=("back_plane", "minimum"))
+    back_plane_min_cos: float = param(0.5, ge=0.0, lt=1.0)
+    min_sections: int = param(8, ge=4, le=200)
 
 
 @dataclass(frozen=True)
-class BustParams:
+class BustParams(Params, group="bust"):
     """Bust point (Table 1, 13).
 
     Attributes:
         contour_angle_deg: the contour planes are turned this far outward from
-            the coronal plane (study: 35 deg).
-        range_below_axilla_mm: (from, to) depth below the temporary axilla searched.
+            the coronal plane, deg (study: 35).
+        range_below_axilla_mm: (from, to) depth below the temporary axilla searched, mm.
     """
 
-    contour_angle_deg: float = 35.0
-    range_below_axilla_mm: tuple[float, float] = (20.0, 200.0)
+    contour_angle_deg: float = param(35.0, ge=0.0, le=90.0)
+    range_below_axilla_mm: tuple[float, float] = span((20.0, 200.0), ge=0.0, le=600.0)
 
 
 @dataclass(frozen=True)
-class BackParams:
+class BackParams(Params, group="back"):
     """Scapular and back protrusion points (Table 1, 14-15).
 
     Attributes:
         region_margin_mm: the back line is cut from the scan between this far
-            below M2 and this far above M1.
+            below M2 and this far above M1, mm.
     """
 
-    region_margin_mm: float = 80.0
+    region_margin_mm: float = param(80.0, ge=0.0, le=400.0)
 
 
 @dataclass(frozen=True)
-class ShapeParams:
+class ShapeParams(Params, group="shape", relations=(
+        ("bmi_thin", "<=", "bmi_obese"), ("neck_slope_forward", "<=", "neck_slope_backward"),
+        ("shoulder_raised_deg", "<=", "shoulder_sloped_deg"),
+        ("upper_body_forward_deg", "<=", "upper_body_backward_deg"))):
     """Body-shape factors and group criteria (Table 2).
 
+    Two limits of a factor may be equal (two groups, no middle one).
+
     Attributes:
-        density_kg_l: body density turning scan volume into mass.
+        density_kg_l: body density turning scan volume into mass, kg/l.
         volume_spacing_mm: spacing of the sections that integrate the volume
-            below the crotch (above it the body's own 2 mm stack is used).
+            below the crotch, mm (above it the landmark stack is used).
         volume_min_loop_mm, volume_min_loop_points: loops of those sections
-            shorter than this, or with fewer points, are left out of the volume
-            (the stack's loops follow the sectioning parameters).
+            shorter than this (mm), or with fewer points, are left out of the volume.
         back_length_margin_mm: margin of the sagittal section that measures
-            the centre back length, beyond back neck and back waist.
+            the centre back length, beyond back neck and back waist, mm.
         back_profile_inset_mm: that section's plane passes through a point this
-            far in front of the back (inside the body), so its loop is the torso.
-        bmi_thin, bmi_obese: BMI < thin is "thin", >= obese is "obese" (WHO).
-        neck_slope_forward, neck_slope_backward: neck slope <= forward is
-            "forward", >= backward is "backward".
+            far in front of the back (inside the body), mm.
+        bmi_thin, bmi_obese: BMI < thin is "thin", >= obese is "obese", kg/m^2 (WHO).
+        neck_slope_forward, neck_slope_backward: neck slope (deg per cm of
+            centre back length) <= forward is "forward", >= backward is "backward".
         shoulder_raised_deg, shoulder_sloped_deg: shoulder slope <= raised is
-            "raised", >= sloped is "sloped".
+            "raised", >= sloped is "sloped", deg.
         upper_body_forward_deg, upper_body_backward_deg: upper-body slope
-            <= forward is "forward", >= backward is "backward".
-        arms_close_mm: an arm gap (not a study factor: the median gap between
-            arm and torso below the armpit, mean of the sides measured) at or below
-            this is "close", else "apart".  Arms held close to the body move
-            the armpit points; a calibration can learn that per group.  On the
-            test bodies arms apart give 6-27 mm (one with sloped shoulders and
-            a high BMI 3.7), arms touching 2.6-3.5 (a thin body 7.7).
+            <= forward is "forward", >= backward is "backward", deg.
+        arms_close_mm: an arm gap (the median gap between arm and torso below
+            the armpit; not a study factor) at or below this is "close", else "apart", mm.
     """
 
-    density_kg_l: float = 1.01
-    volume_spacing_mm: float = 5.0
-    volume_min_loop_mm: float = 5.0
-    volume_min_loop_points: int = 4
-    back_length_margin_mm: float = 60.0
-    back_profile_inset_mm: float = 60.0
-    bmi_thin: float = 18.5
-    bmi_obese: float = 25.0
-    neck_slope_forward: float = 0.70
-    neck_slope_backward: float = 0.89
-    shoulder_raised_deg: float = 21.5
-    shoulder_sloped_deg: float = 26.0
-    upper_body_forward_deg: float = 9.5
-    upper_body_backward_deg: float = 13.6
-    arms_close_mm: float = 5.0
-
-    def __post_init__(self) -> None:
-        if self.arms_close_mm < 0:
-            raise ParameterError("shape.arms_close_mm must be 0 or more")
-        if not self.density_kg_l > 0:
-            raise ParameterError(f"shape.density_kg_l must be positive, got {self.density_kg_l}")
-        for lo, hi in (("bmi_thin", "bmi_obese"), ("neck_slope_forward", "neck_slope_backward"),
-                       ("shoulder_raised_deg", "shoulder_sloped_deg"),
-                       ("upper_body_forward_deg", "upper_body_backward_deg")):
-            if not getattr(self, lo) <= getattr(self, hi):  # equal: two groups, no middle one
-                raise ParameterError(f"shape.{lo} must not exceed shape.{hi}, got {getattr(self, lo)} and "
-                                     f"{getattr(self, hi)}")
+    density_kg_l: float = param(1.01, ge=0.5, le=1.5)
+    volume_spacing_mm: float = param(5.0, ge=0.5, le=50.0)
+    volume_min_loop_mm: float = param(5.0, ge=0.0, le=1000.0)
+    volume_min_loop_points: int = param(4, ge=3, le=1000)
+    back_length_margin_mm: float = param(60.0, ge=0.0, le=300.0)
+    back_profile_inset_mm: float = param(60.0, ge=0.0, le=300.0)
+    bmi_thin: float = param(18.5, ge=10.0, le=60.0)
+    bmi_obese: float = param(25.0, ge=10.0, le=60.0)
+    neck_slope_forward: float = param(0.70, ge=-10.0, le=10.0)
+    neck_slope_backward: float = param(0.89, ge=-10.0, le=10.0)
+    shoulder_raised_deg: float = param(21.5, ge=-90.0, le=90.0)
+    shoulder_sloped_deg: float = param(26.0, ge=-90.0, le=90.0)
+    upper_body_forward_deg: float = param(9.5, ge=-90.0, le=90.0)
+    upper_body_backward_deg: float = param(13.6, ge=-90.0, le=90.0)
+    arms_close_mm: float = param(5.0, ge=0.0, le=200.0)
 
 
 @dataclass(frozen=True)
-class MeasureParams:
+class MeasureParams(Params, group="measure"):
     """Measurements taken from the landmarks and the fitted curves.
 
     Attributes:
         high_bust_below_axilla_mm: the high bust (chest) girth is taken on the
-            horizontal section this far below the mean axilla height.
+            horizontal section this far below the mean axilla height, mm.
         underbust_search_mm: (from, to) depth below the bust point where the
             underbust (inframammary) fold is sought on the vertical profile
-            through the bust point.
+            through the bust point, mm.
         underbust_min_recess_mm: a hollow under the breast shallower than this
-            is no fold; the underbust is then taken ``underbust_fallback_mm``
-            below the bust point, with a warning.
-        underbust_fallback_mm: see ``underbust_min_recess_mm``.
+            is no fold, mm.
+        underbust_fallback_mm: where there is no fold, the underbust is taken
+            this far below the bust point, with a warning, mm.
         underbust_profile_margin_mm: the vertical profile through the bust
-            point is cut from the scan this far beyond the search range.
+            point is cut from the scan this far beyond the search range, mm.
         hip_margin_mm: the hip (fullest girth below the waist) is sought from
-            this far above the crotch to this far below the waist; a maximum
-            within this margin of the crotch end is reported with a warning.
+            this far above the crotch to this far below the waist, mm.
         hip_refine_sections: the fullest raw loop is found first; this many
             stack sections on either side of it are fitted to decide.
         arc_margin_mm: surface lengths are measured on sections of the scan cut
-            this far below and above their end points.
+            this far below and above their end points, mm.
         arc_max_gap_mm: an end point further than this from its section curve
-            makes the surface length missing.
+            makes the surface length missing, mm.
     """
 
-    high_bust_below_axilla_mm: float = 15.0
-    underbust_search_mm: tuple[float, float] = (20.0, 180.0)
-    underbust_min_recess_mm: float = 1.0
-    underbust_fallback_mm: float = 70.0
-    underbust_profile_margin_mm: float = 20.0
-    hip_margin_mm: float = 20.0
-    hip_refine_sections: int = 5
-    arc_margin_mm: float = 80.0
-    arc_max_gap_mm: float = 15.0
+    high_bust_below_axilla_mm: float = param(15.0, ge=0.0, le=200.0)
+    underbust_search_mm: tuple[float, float] = span((20.0, 180.0), ge=0.0, le=500.0)
+    underbust_min_recess_mm: float = param(1.0, ge=0.0, le=50.0)
+    underbust_fallback_mm: float = param(70.0, ge=0.0, le=300.0)
+    underbust_profile_margin_mm: float = param(20.0, ge=0.0, le=300.0)
+    hip_margin_mm: float = param(20.0, ge=0.0, le=300.0)
+    hip_refine_sections: int = param(5, ge=0, le=100)
+    arc_margin_mm: float = param(80.0, gt=0.0, le=500.0)
+    arc_max_gap_mm: float = param(15.0, gt=0.0, le=200.0)
 
 
 @dataclass(frozen=True)
-class ConfidenceParams:
+class ConfidenceParams(Params, group="confidence"):
     """How landmark confidence is reported.
 
     Attributes:
         flat_tolerance_mm: a landmark's height range spans the heights where
-            its criterion (hollow depth, prominence) is within this of the optimum.
+            its criterion (hollow depth, prominence) is within this of the optimum, mm.
     """
 
-    flat_tolerance_mm: float = 1.0
-
-    def __post_init__(self) -> None:
-        if not self.flat_tolerance_mm > 0:
-            raise ParameterError(f"confidence.flat_tolerance_mm must be positive, got {self.flat_tolerance_mm}")
+    flat_tolerance_mm: float = param(1.0, gt=0.0, le=50.0)
 
 
 @dataclass(frozen=True)
-class CorrectionParams:
+class CorrectionParams(Params, group="correction", relations=(("onto_surface_min_mm", "<", "onto_surface_max_mm"),)):
     """Where corrected points are put.
 
     Attributes:
-        onto_surface: a corrected point is moved horizontally onto the
-            surface at its corrected height: the nearest point of the
-            horizontal section there.  Heights are kept.  A parameter rule sets
-            a point's height (across the body it stays where the method found
-            it), and the point always goes onto the surface; an offset's point
-            only when the offset left it in the air (one moved inside the body
-            stays: the study's axilla offsets lift the axilla into the
-            armpit).  False: corrected points stay where the corrections put
-            them.
+        onto_surface: a corrected point is moved horizontally onto the surface
+            at its corrected height (its height kept); a parameter rule's point
+            always, an offset's only when the offset left it in the air.
+            False: corrected points stay where the corrections put them.
         onto_surface_max_mm: ...but a point farther than this from the surface
-            stays, with a warning.
-        onto_surface_min_mm: a point nearer the surface than this is on it.
+            stays, with a warning, mm.
+        onto_surface_min_mm: a point nearer the surface than this is on it, mm.
     """
 
-    onto_surface: bool = True
-    onto_surface_max_mm: float = 60.0
-    onto_surface_min_mm: float = 1.0
-
-    def __post_init__(self) -> None:
-        if not 0 <= self.onto_surface_min_mm < self.onto_surface_max_mm:
-            raise ParameterError("correction.onto_surface_min_mm and _max_mm must satisfy 0 <= min < max, got "
-                                 f"{self.onto_surface_min_mm} and {self.onto_surface_max_mm}")
+    onto_surface: bool = param(True)
+    onto_surface_max_mm: float = param(60.0, gt=0.0, le=500.0)
+    onto_surface_min_mm: float = param(1.0, ge=0.0, le=100.0)
 
 
 @dataclass(frozen=True)
@@ -254,23 +219,21 @@ class LandmarkParams:
         return dataclasses.asdict(self)
 
     def to_toml(self) -> str:
-        """The parameters as a TOML file that :meth:`from_toml` reads back,
-        with each field's documentation as a comment."""
-        lines = ["# scanblock landmark parameters (defaults follow the study)", ""]
-        for f in fields(self):
-            group = getattr(self, f.name)
-            lines.append(f"[{f.name}]")
-            docs = field_docs(type(group))
-            for g in fields(group):
-                v = getattr(group, g.name)
-                if g.name in docs:
-                    lines.append(f"# {docs[g.name]}")
-                lines.append(f"{g.name} = {toml_value(v)}")
-            lines.append("")
-        return "\n".join(lines)
+        """The parameters as a TOML file that :meth:`from_toml` reads back, one
+        comment line per parameter (its meaning and range)."""
+        return params_toml({f.name: getattr(self, f.name) for f in fields(self)},
+                           "scanblock landmark parameters (defaults follow the study; why: docs/parameters.md)")
 
     def with_overrides(self, values: dict) -> "LandmarkParams":
-        """A copy with ``{"group": {"name": value}}`` or ``{"group.name": value}`` applied."""
+        """A copy with ``{"group": {"name": value}}`` or ``{"group.name": value}`` applied.
+
+        Each changed group is constructed once with all its changes, so its
+        range checks (:mod:`surfacing.params`) run on them together.
+
+        Raises:
+            ParameterError: an unknown group or name, a value of the wrong kind
+                or out of its range.
+        """
         flat: dict[str, object] = {}
         for k, v in values.items():
             if isinstance(v, dict):

@@ -79,8 +79,17 @@ def measurement_values(path: str | os.PathLike) -> tuple[dict[str, float | None]
 def method_setup(config: str | None = None, overrides: Iterable[str] = (),
                  profile: str = "none") -> tuple[LandmarkParams, Profile]:
     """The method parameters (defaults, a TOML file, ``group.name=value``
-    overrides) and the correction profile; bad ones raise ParameterError."""
+    overrides) and the correction profile; bad ones raise ParameterError
+    (before any scan is loaded: the value of each of the profile's parameter
+    rules is checked too, though it is applied only to the bodies of its group)."""
     params = LandmarkParams.from_toml(config) if config else LandmarkParams()
     if overrides:
         params = params.with_overrides(parse_assignments(list(overrides)))
-    return params, load_profile(profile)
+    prof = load_profile(profile)
+    for r in prof.rules:
+        if r.parameter is not None:
+            try:
+                params.with_overrides({r.parameter: r.value})
+            except ParameterError as exc:
+                raise ParameterError(f"profile {profile}: {exc}") from None
+    return params, prof

@@ -8,40 +8,41 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .frame import face_cross
+from .params import Params, param, span
 
 
 @dataclass(frozen=True)
-class CleaningParams:
+class CleaningParams(Params):
     """Tunable thresholds of the cleaning steps.
 
     Attributes:
         stray_area_fraction: a mesh component with less than this fraction of
             the largest component's area is stray (noise, eyes, floating bits).
         stray_point_fraction: the same for point-cloud clusters, by point count.
-        cluster_voxel_mm: voxel edge used to cluster point clouds into components.
-        floor_search_mm: height above the lowest point searched for a platform.
+        cluster_voxel_mm: voxel edge used to cluster point clouds into components, mm.
+        floor_search_mm: height above the lowest point searched for a platform, mm.
         floor_tolerance_mm: geometry within this height of the platform plane is
-            removed with it.
+            removed with it, mm.
         floor_min_area_mm2: a flat horizontal region larger than this at the
-            bottom is a platform (two soles are about 0.05 m^2).
+            bottom is a platform, mm^2.
         floor_normal_z: faces whose unit normal has |z| above this are flat.
-        floor_bin_mm: height bins in which flat area is summed.
-        unit_guess_range_mm: before the units are known, a cloud's largest
-            extent in this range (mm, cm or m) sets the voxel size's units.
+        floor_bin_mm: height bins in which flat area is summed, mm.
+        unit_guess_range_mm: (from, to): before the units are known, a cloud's
+            largest extent in this range (mm, cm or m) sets the voxel size's units.
         fallback_voxels_per_extent: when no unit fits, the voxel is the
             cloud's largest extent divided by this.
     """
 
-    stray_area_fraction: float = 0.005
-    stray_point_fraction: float = 0.005
-    cluster_voxel_mm: float = 12.0
-    floor_search_mm: float = 60.0
-    floor_tolerance_mm: float = 4.0
-    floor_min_area_mm2: float = 1.5e5
-    floor_normal_z: float = 0.95
-    floor_bin_mm: float = 2.0
-    unit_guess_range_mm: tuple[float, float] = (1200.0, 2600.0)
-    fallback_voxels_per_extent: float = 150.0
+    stray_area_fraction: float = param(0.005, ge=0.0, le=1.0)
+    stray_point_fraction: float = param(0.005, ge=0.0, le=1.0)
+    cluster_voxel_mm: float = param(12.0, ge=0.1, le=1000.0)
+    floor_search_mm: float = param(60.0, ge=0.0, le=1000.0)
+    floor_tolerance_mm: float = param(4.0, ge=0.0, le=200.0)
+    floor_min_area_mm2: float = param(1.5e5, ge=0.0, le=1e8)
+    floor_normal_z: float = param(0.95, ge=0.0, le=1.0)
+    floor_bin_mm: float = param(2.0, ge=0.1, le=100.0)
+    unit_guess_range_mm: tuple[float, float] = span((1200.0, 2600.0), gt=0.0, le=1e5)
+    fallback_voxels_per_extent: float = param(150.0, ge=1.0, le=1e4)
 
 
 @dataclass(frozen=True)

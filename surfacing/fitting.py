@@ -20,77 +20,70 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import ParameterError
+from .params import Bounds, Params, param
 from .noise import estimate_noise, fast_median, merge_clusters
 
 
 @dataclass(frozen=True)
-class FitParams:
+class FitParams(Params, relations=(("min_knots", "<=", "max_knots"), ("lambda_grid[0]", "<", "lambda_grid[1]"))):
     """Tunable numbers of the B-spline fits.
 
     Attributes:
-        knot_spacing_mm: target arc length between knots (sets the finest
-            detail a curve can hold).
+        knot_spacing_mm: target arc length between knots (the finest detail a
+            curve can hold), mm.
         min_knots, max_knots: bounds on the number of knot spans.
         samples_per_span: resampled points per knot span.
-        penalty_order: order of the difference penalty on control points
-            (4: circles and the low harmonics of an outline are barely penalised).
-        lambda_grid: log10 range and count of the penalty weights tried.
-        noise_factor: multiplies the estimated noise variance (1 = as measured).
+        penalty_order: order of the difference penalty on control points.
+        lambda_grid: (from, to, count): log10 range and count of the penalty
+            weights tried.
+        noise_factor: multiplies the estimated noise variance (1: as measured).
         parameter_window_mm: arc length over which points are averaged when
-            measuring the chord-length parameter (damps jitter from noise).
+            measuring the chord-length parameter, mm.
         reparameterise: passes that re-measure each point's parameter on the
-            previous fit (0 = chord length only).
-        reparameterise_above_mm: only data noisier than this gets the smoothed
-            chord length and the second pass (clean chord lengths do not drift).
+            previous fit (0: chord length only).
         pilot_smoothing: the pilot fit that only supplies the parameter may
             leave this many times the noise in its residual.
+        reparameterise_above_mm: only data noisier than this gets the smoothed
+            chord length and the second pass, mm.
         knot_quantum: knot counts are rounded to a multiple of this.
         noise_tolerance_sd: the residual may exceed the noise estimate by this
             many standard deviations of a chi-square residual.
-        noise_correlation: raw points per independent noise value (neighbouring
-            mesh-section points share vertices, so their scatter is correlated).
-        min_noise_mm: floor of the noise estimate (mesh faceting, rounding).
+        noise_correlation: raw points per independent noise value.
+        min_noise_mm: floor of the noise estimate, mm.
         noise_scale_mm: arc length of the neighbourhood that predicts each
-            point when the noise is measured.
+            point when the noise is measured, mm.
         noise_correlation_mm: neighbours closer than this are left out of that
-            prediction (their scatter is correlated with the point's).
+            prediction, mm.
         cluster_fraction: runs of points spanning less than this fraction of
-            the mean point spacing are merged before fitting (a plane next to
-            mesh vertices cuts a cluster of near-copies of each)...
+            the mean point spacing are merged before fitting...
         cluster_majority: ...where the steps inside such runs are more than
-            this share of all steps (a few clusters are kept).
+            this share of all steps.
         seam_direction: the closed curve's parameter 0 is where the ray from
-            the loop centroid along this in-plane direction meets the loop.
+            the loop centroid along this in-plane direction meets the loop
+            ((0, 0): no fixed seam).
     """
 
-    knot_spacing_mm: float = 6.0
-    min_knots: int = 16
-    max_knots: int = 400
-    samples_per_span: int = 4
-    penalty_order: int = 4
-    lambda_grid: tuple[float, float, int] = (-6.0, 8.0, 57)
-    noise_factor: float = 1.0
-    parameter_window_mm: float = 10.0
-    reparameterise: int = 1
-    pilot_smoothing: float = 4.0
-    reparameterise_above_mm: float = 0.2
-    knot_quantum: int = 8
-    noise_tolerance_sd: float = 2.0
-    noise_correlation: float = 3.0
-    min_noise_mm: float = 0.005
-    noise_scale_mm: float = 15.0
-    noise_correlation_mm: float = 4.0
-    cluster_fraction: float = 0.1
-    cluster_majority: float = 0.5
-    seam_direction: tuple[float, float] = (0.0, 1.0)
-
-    def __post_init__(self) -> None:
-        if self.knot_spacing_mm <= 0 or self.samples_per_span < 1 or self.min_knots < 4:
-            raise ParameterError("fit parameters must be positive (knot spacing, samples, knots >= 4)")
-        if self.penalty_order < 1:
-            raise ParameterError("penalty_order must be at least 1")
-        if not 0.0 <= self.cluster_fraction < 1.0 or not 0.0 <= self.cluster_majority <= 1.0:
-            raise ParameterError("cluster_fraction must be in [0, 1) and cluster_majority in [0, 1]")
+    knot_spacing_mm: float = param(6.0, ge=0.1, le=200.0)
+    min_knots: int = param(16, ge=4, le=1000)
+    max_knots: int = param(400, ge=4, le=5000)
+    samples_per_span: int = param(4, ge=1, le=64)
+    penalty_order: int = param(4, ge=1, le=10)
+    lambda_grid: tuple[float, float, int] = param((-6.0, 8.0, 57), items=(
+        Bounds(ge=-30.0, le=20.0), Bounds(ge=-20.0, le=30.0), Bounds(ge=2, le=10000)))
+    noise_factor: float = param(1.0, gt=0.0, le=100.0)
+    parameter_window_mm: float = param(10.0, ge=0.0, le=200.0)
+    reparameterise: int = param(1, ge=0, le=10)
+    pilot_smoothing: float = param(4.0, gt=0.0, le=100.0)
+    reparameterise_above_mm: float = param(0.2, ge=0.0, le=100.0)
+    knot_quantum: int = param(8, ge=1, le=64)
+    noise_tolerance_sd: float = param(2.0, ge=0.0, le=20.0)
+    noise_correlation: float = param(3.0, ge=1.0, le=100.0)
+    min_noise_mm: float = param(0.005, ge=0.0, le=10.0)
+    noise_scale_mm: float = param(15.0, gt=0.0, le=500.0)
+    noise_correlation_mm: float = param(4.0, ge=0.0, le=100.0)
+    cluster_fraction: float = param(0.1, ge=0.0, lt=1.0)
+    cluster_majority: float = param(0.5, ge=0.0, le=1.0)
+    seam_direction: tuple[float, float] = param((0.0, 1.0), ge=-1.0, le=1.0, length=2)
 
 
 def periodic_knots(k: int) -> np.ndarray:

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import NotAPersonError, ParameterError
+from .params import Params, param, span
 
 #: Millimetres per unit of every unit name accepted.
 UNIT_SCALE = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -20,36 +21,36 @@ _AXES = {"x": 0, "y": 1, "z": 2}
 
 
 @dataclass(frozen=True)
-class FrameParams:
+class FrameParams(Params):
     """Tunable numbers of units and frame detection.
 
     Attributes:
-        stature_range_mm: plausible adult stature; used to detect units and to
-            reject geometry that is not a person.
+        stature_range_mm: (from, to) plausible adult stature, mm; used to
+            detect units and to reject geometry that is not a person.
         detect_units: unit names tried, in order, when the units are not given.
-        torso_band: fractions of stature bounding the band whose horizontal
-            principal axes fix the yaw and whose centroid becomes x = y = 0.
-        feet_band: fractions of stature holding the feet (toes point forward).
-        shin_band: fractions of stature holding the lower legs.
-        min_aspect: stature over the largest horizontal extent; a standing
-            person is taller than wide.
+        torso_band: (from, to) fractions of stature bounding the band whose
+            horizontal principal axes fix the yaw and whose centroid becomes x = y = 0.
+        feet_band: (from, to) fractions of stature holding the feet.
+        shin_band: (from, to) fractions of stature holding the lower legs.
+        min_aspect: stature over the largest horizontal extent below which
+            the geometry is no standing person.
         leg_bands: fractions of stature where two separate legs are looked for.
-        leg_gap_mm: width of the empty strip between the legs that proves two legs.
+        leg_gap_mm: width of the empty strip between the legs that proves two legs, mm.
         leg_slab: half-thickness of the slab searched, as a fraction of stature.
         leg_centre: the strip must lie within this fraction of the body width
             of the mid-sagittal plane.
     """
 
-    stature_range_mm: tuple[float, float] = (1200.0, 2200.0)
-    detect_units: tuple[str, ...] = ("mm", "cm", "m")
-    torso_band: tuple[float, float] = (0.55, 0.75)
-    feet_band: tuple[float, float] = (0.0, 0.03)
-    shin_band: tuple[float, float] = (0.08, 0.14)
-    min_aspect: float = 1.5
-    leg_bands: tuple[float, ...] = (0.12, 0.2, 0.28)
-    leg_gap_mm: float = 6.0
-    leg_slab: float = 0.02
-    leg_centre: float = 0.15
+    stature_range_mm: tuple[float, float] = span((1200.0, 2200.0), gt=0.0, le=5000.0)
+    detect_units: tuple[str, ...] = param(("mm", "cm", "m"), choices=tuple(UNIT_SCALE), min_length=1, distinct=True)
+    torso_band: tuple[float, float] = span((0.55, 0.75), ge=0.0, le=1.0)
+    feet_band: tuple[float, float] = span((0.0, 0.03), ge=0.0, le=1.0)
+    shin_band: tuple[float, float] = span((0.08, 0.14), ge=0.0, le=1.0)
+    min_aspect: float = param(1.5, gt=0.0, le=20.0)
+    leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
+    leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
+    leg_slab: float = param(0.02, gt=0.0, le=0.5)
+    leg_centre: float = param(0.15, gt=0.0, le=1.0)
 
 
 @dataclass(frozen=True)

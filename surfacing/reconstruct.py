@@ -24,60 +24,49 @@ from dataclasses import dataclass
 import numpy as np
 
 from .cleaning import point_spacing
-from .errors import ParameterError
+from .params import Params, param
 
 
 @dataclass(frozen=True)
-class ReconstructParams:
+class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"),)):
     """Parameters of meshing a point cloud.
 
     Attributes:
         enabled: mesh point clouds before sectioning (False: section the raw
-            slabs of points, the older and weaker path).
+            slabs of points).
         voxel_spacings: grid edge as a multiple of the cloud's median point spacing...
-        min_voxel_mm: ...but at least this (memory and time grow as 1 / edge^3)...
-        max_voxel_mm: ...and at most this.
+        min_voxel_mm: ...but at least this, mm (memory and time grow as 1 / edge^3)...
+        max_voxel_mm: ...and at most this, mm.
         closing_spacings: radius, in median point spacings, of the closing that
             shuts the gaps between samples to make the rough solid...
-        min_closing_mm: ...and at least this, so that small scanner holes shut too.
+        min_closing_mm: ...and at least this, mm.
         orient_sigma_voxels: Gaussian sigma of the rough solid whose gradient
-            orients the normals outward.
+            orients the normals outward, voxels.
         neighbours: cloud points per normal estimate.
-        field_neighbours: cloud points per implicit-function value.
         weight_spacings: Gaussian weight radius of the implicit function, in
             median point spacings.
+        field_neighbours: cloud points per implicit-function value.
         band_voxels: the implicit function is evaluated this many voxels about
             the samples; farther out the rough solid decides inside and outside.
         orient_iterations: rounds of making each normal's sign agree with its
-            neighbours' (weighted by how sure each one is).
+            neighbours'.
         merge_voxels: a cloud denser than the grid is first merged to the
-            centroids of cubes this many grid edges wide (a 1M-point scan then
-            costs little more than a 200k one; the centroids lie within a few
-            hundredths of a millimetre of a body's surface).
+            centroids of cubes this many grid edges wide (0: never).
     """
 
-    enabled: bool = True
-    voxel_spacings: float = 1.0
-    min_voxel_mm: float = 3.0
-    max_voxel_mm: float = 6.0
-    closing_spacings: float = 3.0
-    min_closing_mm: float = 10.0
-    orient_sigma_voxels: float = 3.0
-    neighbours: int = 10
-    weight_spacings: float = 2.0
-    field_neighbours: int = 6
-    band_voxels: int = 2
-    orient_iterations: int = 10
-    merge_voxels: float = 1.0
-
-    def __post_init__(self) -> None:
-        if not 0 < self.min_voxel_mm <= self.max_voxel_mm:
-            raise ParameterError(f"voxel limits must satisfy 0 < min <= max, got "
-                                 f"{self.min_voxel_mm}, {self.max_voxel_mm}")
-        if not (self.voxel_spacings > 0 and self.closing_spacings > 0 and self.weight_spacings > 0):
-            raise ParameterError("voxel, closing and weight spacings must be positive")
-        if self.neighbours < 3:
-            raise ParameterError(f"neighbours must be at least 3, got {self.neighbours}")
+    enabled: bool = param(True)
+    voxel_spacings: float = param(1.0, gt=0.0, le=20.0)
+    min_voxel_mm: float = param(3.0, ge=0.5, le=50.0)
+    max_voxel_mm: float = param(6.0, ge=0.5, le=50.0)
+    closing_spacings: float = param(3.0, gt=0.0, le=50.0)
+    min_closing_mm: float = param(10.0, ge=0.0, le=200.0)
+    orient_sigma_voxels: float = param(3.0, gt=0.0, le=50.0)
+    neighbours: int = param(10, ge=3, le=200)
+    weight_spacings: float = param(2.0, gt=0.0, le=50.0)
+    field_neighbours: int = param(6, ge=1, le=200)
+    band_voxels: int = param(2, ge=1, le=50)
+    orient_iterations: int = param(10, ge=0, le=1000)
+    merge_voxels: float = param(1.0, ge=0.0, le=10.0)
 
 
 def voxel_size(spacing_mm: float, params: ReconstructParams = ReconstructParams()) -> float:

@@ -12,33 +12,34 @@ from .cleaning import CleaningParams, CleaningReport, compact, point_spacing, re
 from .errors import EmptyScanError
 from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross
 from .loading import RawScan, load_scan
+from .params import Params, nested, param, span
 from .reconstruct import ReconstructParams, mesh_from_cloud
 
 
 @dataclass(frozen=True)
-class ScanParams:
+class ScanParams(Params):
     """Parameters of scan preparation.
 
     Attributes:
         cleaning: thresholds of the cleaning steps.
         frame: thresholds of units and frame detection.
         crotch_band_mm: half-width of the strip about the mid-sagittal plane in
-            which the crotch (lowest torso point between the legs) is sought.
-        crotch_range: fractions of stature searched for the crotch.
-        crotch_normal_z: a crotch face's normal points down by at least this.
+            which the crotch (lowest torso point between the legs) is sought, mm.
+        crotch_range: (from, to) fractions of stature searched for the crotch.
+        crotch_normal_z: a crotch face's unit normal points down by at least this.
         crotch_fallback: crotch height as a fraction of stature when none is found.
         check_person: reject geometry that is not a standing person.
         reconstruct: how a point cloud is meshed before it is sectioned.
     """
 
-    cleaning: CleaningParams = field(default_factory=CleaningParams)
-    frame: FrameParams = field(default_factory=FrameParams)
-    crotch_band_mm: float = 15.0
-    crotch_range: tuple[float, float] = (0.30, 0.62)
-    crotch_normal_z: float = 0.5
-    crotch_fallback: float = 0.47
-    check_person: bool = True
-    reconstruct: ReconstructParams = field(default_factory=ReconstructParams)
+    cleaning: CleaningParams = nested(CleaningParams)
+    frame: FrameParams = nested(FrameParams)
+    crotch_band_mm: float = param(15.0, gt=0.0, le=300.0)
+    crotch_range: tuple[float, float] = span((0.30, 0.62), ge=0.0, le=1.0)
+    crotch_normal_z: float = param(0.5, ge=0.0, le=1.0)
+    crotch_fallback: float = param(0.47, gt=0.0, lt=1.0)
+    check_person: bool = param(True)
+    reconstruct: ReconstructParams = nested(ReconstructParams)
 
 
 @dataclass(frozen=True, eq=False)

@@ -11,48 +11,43 @@ import numpy as np
 from .curves import ClosedCurve
 from .errors import ParameterError
 from .fitting import FitParams
+from .params import Params, param
 from .planes import Plane
 from .scan import Scan
 from .slicing import slab_points, slice_mesh
 
 
 @dataclass(frozen=True)
-class SectionParams:
+class SectionParams(Params, relations=(("slab_mm", "<=", "max_slab_mm"),)):
     """Tunable numbers of sectioning.
 
     Attributes:
-        spacing_mm: distance between horizontal sections (the study: 2 mm).
+        spacing_mm: distance between horizontal sections, mm (the study: 2).
         min_loop_points: loops with fewer points are dropped as noise.
-        min_loop_length_mm: loops shorter than this are dropped as noise.
-        slab_mm: thickness of the slab of a point cloud taken as one section.
+        min_loop_length_mm: loops shorter than this are dropped as noise, mm.
+        slab_mm: thickness of the slab of a point cloud taken as one section, mm.
         cloud_contour_spacing_mm: a sparse cloud's slab is thickened until it
-            holds about one point per this much contour length...
-        max_slab_mm: ...but never beyond this thickness.
+            holds about one point per this much contour length, mm...
+        max_slab_mm: ...but never beyond this thickness, mm.
         cluster_spacings: the clustering radius is at least this many expected
-            point spacings along the contour (random gaps must not split a loop).
-        cluster_mm: points of a point-cloud slab closer than this belong to one loop.
+            point spacings along the contour.
+        cluster_mm: points of a point-cloud slab closer than this belong to one loop, mm.
         torso_reference: fraction of stature where the torso loop is first
             identified (the loop around the body axis), then tracked.
         self_close_fraction: an open chain whose ends are closer than this
             fraction of its length is closed on itself.
     """
 
-    spacing_mm: float = 2.0
-    min_loop_points: int = 8
-    min_loop_length_mm: float = 30.0
-    slab_mm: float = 2.0
-    cloud_contour_spacing_mm: float = 3.0
-    max_slab_mm: float = 12.0
-    cluster_spacings: float = 6.0
-    cluster_mm: float = 15.0
-    torso_reference: float = 0.65
-    self_close_fraction: float = 0.25
-
-    def __post_init__(self) -> None:
-        if not self.spacing_mm > 0:
-            raise ParameterError(f"section spacing must be positive, got {self.spacing_mm}")
-        if not self.slab_mm > 0 or not self.cluster_mm > 0:
-            raise ParameterError("slab and cluster sizes must be positive")
+    spacing_mm: float = param(2.0, ge=0.1, le=100.0)
+    min_loop_points: int = param(8, ge=3, le=1000)
+    min_loop_length_mm: float = param(30.0, ge=0.0, le=1000.0)
+    slab_mm: float = param(2.0, gt=0.0, le=100.0)
+    cloud_contour_spacing_mm: float = param(3.0, gt=0.0, le=100.0)
+    max_slab_mm: float = param(12.0, gt=0.0, le=200.0)
+    cluster_spacings: float = param(6.0, gt=0.0, le=100.0)
+    cluster_mm: float = param(15.0, gt=0.0, le=500.0)
+    torso_reference: float = param(0.65, gt=0.0, lt=1.0)
+    self_close_fraction: float = param(0.25, ge=0.0, le=1.0)
 
 
 def _signed_area(p: np.ndarray) -> float:

@@ -20,7 +20,9 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import ParameterError
-from .fitting import FitParams, clamped_knots, periodic_knots
+from .cleaning import compact
+from .fitting import FitParams, clamped_knots, fit_periodic, periodic_knots
+from .params import Params, param
 from .planes import Plane
 from .scan import Scan
 from .sections import SectionParams, horizontal_sections
@@ -38,32 +40,26 @@ OWN_POINTS_SPACING_MM = 1.0
 
 
 @dataclass(frozen=True)
-class SurfaceParams:
+class SurfaceParams(Params):
     """Parameters of a lofted surface.
 
     Attributes:
         u_ctrl: control points around the body, shared by every section.
-        section_spacing_mm: distance between the lofted sections.
-        v_knot_spacing_mm: height of one knot span along the body.
-        margin_mm: sections start and stop this far inside the height range.
-        section_noise_factor: the section fits of a surface follow their
-            points closer than a girth needs: the noise variance the fit may
-            leave is this fraction of the measured one (``FitParams.noise_factor``).
+        section_spacing_mm: distance between the lofted sections, mm.
+        v_knot_spacing_mm: height of one knot span along the body, mm.
+        margin_mm: sections start and stop this far inside the height range, mm.
+        section_noise_factor: the noise variance the surface's section fits
+            may leave, as a fraction of the measured one (``FitParams.noise_factor``).
         own_points_mm: the deviation is measured on the scan points within
-            this distance of a torso loop (of sections 1 mm apart): the
-            surface's own points, not an arm or a hand beside the torso.
+            this distance of a torso loop (of sections 1 mm apart), mm.
     """
 
-    u_ctrl: int = 160
-    section_spacing_mm: float = 2.0
-    v_knot_spacing_mm: float = 4.0
-    margin_mm: float = 2.0
-    section_noise_factor: float = 0.05
-    own_points_mm: float = 5.0
-
-    def __post_init__(self) -> None:
-        if self.u_ctrl < 8 or self.section_spacing_mm <= 0 or self.v_knot_spacing_mm <= 0:
-            raise ParameterError("surface parameters: u_ctrl >= 8 and positive spacings are required")
+    u_ctrl: int = param(160, ge=8, le=1000)
+    section_spacing_mm: float = param(2.0, ge=0.1, le=100.0)
+    v_knot_spacing_mm: float = param(4.0, gt=0.0, le=500.0)
+    margin_mm: float = param(2.0, ge=0.0, le=200.0)
+    section_noise_factor: float = param(0.05, gt=0.0, le=10.0)
+    own_points_mm: float = param(5.0, gt=0.0, le=100.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -160,7 +156,6 @@ def loft(loops: list[tuple[float, np.ndarray]], params: SurfaceParams = SurfaceP
     """
     from scipy.interpolate import make_lsq_spline
 
-    from .fitting import fit_periodic
 
     if len(loops) < MIN_SECTIONS:
         raise ParameterError(f"a surface needs at least {MIN_SECTIONS} sections")
@@ -199,7 +194,6 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
     Returns:
         The surface, with its deviation from the scan points it covers.
     """
-    from .cleaning import compact
 
     if not z_hi - z_lo > MIN_SECTIONS * params.section_spacing_mm:
         raise ParameterError(f"the {label} surface range {z_lo:.0f}-{z_hi:.0f} mm is too short")
