@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Install everything the test suite needs: the project with its test extra,
+# Install everything the test suite needs into the running Python (.ci/run
+# runs this in a fresh virtual environment): the project with its test extra,
 # the Node packages of tests/node (FreeSewing Bella, dxf-parser), and headless
 # Chromium for the report page test (Debian's package, when it is missing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-pip install -e ".[test]"
+python -m pip install -e ".[test]"
 npm ci --prefix tests/node --no-audit --no-fund
 if ! command -v chromium >/dev/null 2>&1; then
     if [ "$(id -u)" = 0 ]; then

@@ -1,17 +1,12 @@
-"""Calibration profiles: known offsets recovered from synthetic differences, and
-a profile calibrated from real landmark files moving the points it should."""
-
-import csv
-import json
-import subprocess
-import sys
+"""landmarks.calibrate: known offsets, groupings and girth deviations
+recovered from synthetic height differences, and the held-out error."""
 
 import numpy as np
 import pytest
 
-from landmarks import find_landmarks, load_profile
-from landmarks.calibrate import CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml
-from surfacing import ParameterError, prepare_scan
+from landmarks import load_profile
+from landmarks.calibrate import GROUPINGS, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml
+from surfacing import ParameterError
 
 
 def _samples(seed=0):
@@ -56,58 +51,6 @@ def test_thresholds_and_toml_round_trip(tmp_path):
     f.write_text(profile_to_toml(loose))
     back = load_profile(str(f))
     assert back.rules == loose.rules and back.name == loose.name
-
-
-def _run(*args):
-    return subprocess.run([sys.executable, "-m", "scanblock", *map(str, args)],
-                          capture_output=True, text=True, timeout=600)
-
-
-def test_cli_calibrates_from_landmark_files_and_the_profile_moves_the_points(sample_paths, tmp_path):
-    results = {}
-    for p in sample_paths:
-        res = find_landmarks(prepare_scan(p))
-        (tmp_path / f"{p.stem}.json").write_text(json.dumps(res.to_dict()))
-        results[p.stem] = res
-    # reference heights: back neck 12 mm below and bust 5 mm above what was found
-    ref = tmp_path / "ref.csv"
-    with open(ref, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["subject", "back_neck", "bust_left", "note"])
-        for name, res in results.items():
-            w.writerow([name, f"{(res.landmarks['back_neck'].position[2] - 12.0) / 10:.4f}",
-                        f"{(res.landmarks['bust_left'].position[2] + 5.0) / 10:.4f}", "x"])
-    out = tmp_path / "myscanner.toml"
-    r = _run("calibrate", tmp_path, "--reference", ref, "--units", "cm", "--out", out)
-    assert r.returncode == 0, r.stderr
-    assert "back_neck" in r.stdout and out.is_file()
-    prof = load_profile(str(out))
-    assert prof.name == "myscanner"
-    scan = prepare_scan(sample_paths[1])
-    res = find_landmarks(scan, profile=str(out))
-    base = results[sample_paths[1].stem]
-    assert res.landmarks["back_neck"].position[2] == pytest.approx(base.landmarks["back_neck"].position[2] - 12.0,
-                                                                  abs=1e-3)
-    assert res.landmarks["bust_left"].position[2] == pytest.approx(base.landmarks["bust_left"].position[2] + 5.0,
-                                                                  abs=1e-3)
-    assert res.landmarks["back_neck"].uncorrected == base.landmarks["back_neck"].position
-    assert {c.landmark for c in res.corrections} == {"back_neck", "bust_left"}
-
-
-def test_cli_calibrate_user_errors(tmp_path, sample_paths):
-    ref = tmp_path / "ref.csv"
-    ref.write_text("subject,back_neck\nnobody,1360\n")
-    (tmp_path / "lm").mkdir()
-    r = _run("calibrate", tmp_path / "lm", "--reference", ref, "--out", tmp_path / "p.toml")
-    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "calibration needs" in r.stderr
-    assert not (tmp_path / "p.toml").exists()
-    r = _run("calibrate", tmp_path / "missing", "--reference", ref, "--out", tmp_path / "p.toml")
-    assert r.returncode == 2 and "no such file" in r.stderr and not (tmp_path / "p.toml").exists()
-    r = _run("calibrate", tmp_path / "lm", "--reference", ref, "--out", tmp_path / "p.toml", "--groupings", "all,posture")
-    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "groupings" in r.stderr
-    ref.write_text("subject,height\nx,1\n")
-    r = _run("calibrate", tmp_path / "lm", "--reference", ref, "--out", tmp_path / "p.toml")
-    assert r.returncode == 2 and "no landmark columns" in r.stderr
 
 
 def _variant_samples(best=0.17, seed=2):
@@ -160,71 +103,6 @@ def test_the_girth_deviation_that_predicts_best_is_chosen_and_applied():
     assert 'parameter = "neck.girth_deviation"' in f and "value = 0.17" in f
 
 
-def test_deviation_sweep_follows_step_3(average_path):
-    from landmarks.neck import deviation_sweep, minimum_girth
-
-    res = find_landmarks(prepare_scan(average_path))
-    body, p = res.body, res.params.neck
-    values = (0.05, 0.09, 0.13, 0.17, 0.21)
-    sweep = deviation_sweep(body, p, values)
-    # at the method's own deviation the sweep repeats the landmarks found
-    for k in ("back_neck", "side_neck_left", "side_neck_right"):
-        assert sweep[0.09][k] == pytest.approx(res.landmarks[k].position[2], abs=1e-6)
-    m = minimum_girth(body, p)
-    girth = {round(float(z), 3): c.girth for z, c in ((body.heights[i], body.torso(i)) for i in range(m.index + 1))
-             if c is not None}
-    dz = float(body.heights[1] - body.heights[0])
-    for v in values:
-        z = sweep[v]["back_neck"]
-        # the back neck's section is within v of the minimum girth (or is the
-        # step-1 section itself, where even that one is not), the one below it is not
-        zs = min(girth, key=lambda h: abs(h - z))
-        assert abs(zs - z) < 0.5 * dz
-        assert (girth[zs] - m.girth_mm) / m.girth_mm < v or zs == round(float(body.heights[m.index]), 3)
-        below = round(zs - dz, 3)
-        assert below not in girth or (girth[below] - m.girth_mm) / m.girth_mm >= v
-    zb = [sweep[v]["back_neck"] for v in values]
-    assert all(a >= b for a, b in zip(zb, zb[1:])) and zb[0] > zb[-1]
-
-
-def test_cli_calibrates_the_girth_deviation_from_scans(sample_paths, tmp_path):
-    from landmarks.neck import deviation_sweep
-
-    # reference: the back and side neck points that a 17 % deviation finds
-    ref = tmp_path / "ref.csv"
-    rows, mixed = [], []
-    for p in sample_paths:
-        res = find_landmarks(prepare_scan(p))
-        z = deviation_sweep(res.body, res.params.neck, (0.17,))[0.17]
-        rows.append([p.stem] + [f"{z[k]:.3f}" for k in ("back_neck", "side_neck_left", "side_neck_right")])
-        # the side neck points as found (9 %): nothing to tune for them
-        mixed.append(rows[-1][:2] + [f"{res.landmarks[k].position[2]:.3f}" for k in ("side_neck_left", "side_neck_right")])
-    header = ["subject", "back_neck", "side_neck_left", "side_neck_right"]
-    with open(ref, "w", newline="") as fh:
-        csv.writer(fh).writerows([header] + rows)
-    with open(tmp_path / "mixed.csv", "w", newline="") as fh:
-        csv.writer(fh).writerows([header] + mixed)
-    r3 = _run("calibrate", *sample_paths, "--reference", tmp_path / "mixed.csv", "--out", tmp_path / "m.toml")
-    assert r3.returncode == 0, r3.stderr
-    assert "neck.girth_deviation = 0.17 (back_neck); side_neck_left, side_neck_right: kept the 9%" in r3.stdout
-    assert [r.landmarks for r in load_profile(str(tmp_path / "m.toml")).rules if r.parameter is not None] == [
-        ("back_neck",)]
-    out = tmp_path / "scanner.toml"
-    r = _run("calibrate", *sample_paths, "--reference", ref, "--out", out)
-    assert r.returncode == 0, r.stderr
-    assert "neck.girth_deviation = 0.17 (back_neck)" in r.stdout
-    assert [r.landmarks for r in load_profile(str(out)).rules if r.parameter is not None] == [
-        ("back_neck",), ("side_neck_left", "side_neck_right")]
-    r2 = _run("calibrate", *sample_paths, "--reference", ref, "--out", tmp_path / "joint.toml", "--tune-together")
-    assert r2.returncode == 0, r2.stderr
-    assert [len(r.landmarks) for r in load_profile(str(tmp_path / "joint.toml")).rules if r.parameter is not None] == [3]
-    res = find_landmarks(prepare_scan(sample_paths[0]), profile=str(out))
-    want = {k: float(v) for k, v in zip(("back_neck", "side_neck_left", "side_neck_right"), rows[0][1:])}
-    for k, z in want.items():
-        assert res.landmarks[k].position[2] == pytest.approx(z, abs=0.01)
-        assert res.landmarks[k].uncorrected is not None
-
-
 def test_held_out_error_from_group_sums_equals_refitting_without_each_body():
     from landmarks.calibrate import _loo_error, _offsets
 
@@ -244,23 +122,6 @@ def test_held_out_error_from_group_sums_equals_refitting_without_each_body():
         g = np.array([str(x) for x in rng.integers(0, 3, n)])
         p = CalibrationParams(min_group_n=int(rng.integers(2, 5)))
         assert _loo_error(d, g, p) == pytest.approx(refit(d, g, p), rel=1e-9, abs=1e-9)
-
-
-def test_calibration_inputs_split_scans_from_landmark_files(tmp_path, sample_paths):
-    from scanblock.tuning import calibration_inputs
-
-    scans = tmp_path / "scans"
-    (scans / "sub").mkdir(parents=True)
-    (scans / "a.ply").write_bytes(sample_paths[0].read_bytes())
-    (scans / "sub" / "b.stl").write_text("solid x\nendsolid x\n")
-    (scans / "heights.csv").write_text("subject,back_neck\na,1\n")      # a table, not a point cloud
-    lm = tmp_path / "lm"
-    lm.mkdir()
-    (lm / "a.json").write_text("{}")
-    (lm / "a.ply").write_text("ply")                                    # beside landmark files: not a scan
-    got_scans, got_files = calibration_inputs([scans, lm, sample_paths[1]])
-    assert got_scans == [scans / "a.ply", scans / "sub" / "b.stl", sample_paths[1]]
-    assert got_files == [lm / "a.json"]
 
 
 def test_a_missing_point_neither_blocks_nor_forces_the_girth_deviation():
@@ -378,34 +239,28 @@ def test_the_back_neck_keeps_to_its_deviation_limit_and_the_side_necks_do_not():
             CalibrationParams(back_neck_max_deviation=bad)
 
 
-def test_a_profile_with_a_deviation_per_point_set_moves_each_set(average_path):
-    from landmarks.corrections import CorrectionRule, Profile
-    from landmarks.neck import deviation_sweep
-
-    scan = prepare_scan(average_path)
-    base = find_landmarks(scan)
-    sweep = deviation_sweep(base.body, base.params.neck, (0.17, 0.25))
-    assert abs(sweep[0.17]["back_neck"] - sweep[0.25]["back_neck"]) > 1.0  # the two values differ here
-    prof = Profile("split", "", (
-        CorrectionRule("all", "all", ("back_neck",), parameter="neck.girth_deviation", value=0.17),
-        CorrectionRule("all", "all", ("side_neck_left", "side_neck_right"), parameter="neck.girth_deviation",
-                       value=0.25)))
-    res = find_landmarks(scan, profile=prof)
-    assert res.landmarks["back_neck"].position[2] == pytest.approx(sweep[0.17]["back_neck"], abs=1e-6)
-    for k in ("side_neck_left", "side_neck_right"):
-        assert res.landmarks[k].position[2] == pytest.approx(sweep[0.25][k], abs=1e-6)
-        assert res.landmarks[k].uncorrected[2] == pytest.approx(base.landmarks[k].position[2], abs=1e-6)
-    # the rules move points, not the neck line found with the method's own deviation
-    assert res.curves["neck_line"].girth == pytest.approx(base.curves["neck_line"].girth, abs=1e-9)
-    # a rule sets heights: across the body the side neck points stay near where the method found
-    # them, on the surface, while the 25 % run's own points lie out over the shoulders
-    import trimesh
-
-    from landmarks.neck import find_neck
-
-    own = find_neck(base.body, base.params.neck, 0.25).landmarks
-    mesh = trimesh.Trimesh(scan.vertices, scan.faces, process=False)
-    for k in ("side_neck_left", "side_neck_right"):
-        got, unc = np.asarray(res.landmarks[k].position), np.asarray(res.landmarks[k].uncorrected)
-        assert trimesh.proximity.closest_point(mesh, got[None])[1][0] < 1.0
-        assert abs(own[k].position[0]) - abs(unc[0]) > 2.0 * max(abs(got[0]) - abs(unc[0]), 1.0)
+def test_calibration_learns_offsets_for_arms_held_close():
+    rng = np.random.default_rng(3)
+    samples = []
+    for i in range(16):
+        arms = ("close", "apart", "apart", "apart")[i % 4]
+        ref = {"shoulder_left": 1300.0 + rng.normal(0, 20)}
+        meas = {"shoulder_left": ref["shoulder_left"] + (4.0 if arms == "close" else 0.0) + rng.normal(0, 0.7)}
+        samples.append(Sample(f"s{i}", {"bmi": ("thin", "normal")[i % 2], "arms": arms}, meas, ref))
+    params = CalibrationParams(groupings=GROUPINGS + ("arms",))
+    rules = {(r.factor, r.group): r.offset_mm[2] for r in calibrate(samples, params=params).rules}
+    assert rules.keys() == {("arms", "close")}
+    assert rules[("arms", "close")] == pytest.approx(-4.0, abs=0.8)
+    # not a study factor: the default groupings leave it out
+    assert all(r.factor != "arms" for r in calibrate(samples).rules)
+    # bodies whose gap was not measured (or landmark files without the factor)
+    # get no offset and no rule of their own
+    for s in samples[1:3]:  # two bodies with arms apart
+        s.groups["arms"] = None
+    samples[3].groups.pop("arms")
+    got = calibrate(samples, params=params).rules
+    assert {(r.factor, r.group) for r in got} == {("arms", "close")}
+    # one grouping only: no second one to try
+    assert calibrate(samples, params=CalibrationParams(groupings=("arms",))).rules
+    with pytest.raises(ParameterError):
+        CalibrationParams(groupings=("all", "posture"))

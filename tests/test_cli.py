@@ -1,4 +1,5 @@
-"""The command line's main job on a bundled sample, read back independently."""
+"""scanblock.cli: the main job (``run``), ``info``, ``landmarks`` and ``measure`` on a
+bundled sample, their files read back independently, and their user errors."""
 
 import json
 import subprocess
@@ -6,6 +7,8 @@ import sys
 
 import numpy as np
 import pytest
+
+from landmarks import CATALOGUE
 
 
 def _run(*args):
@@ -86,3 +89,46 @@ def test_run_on_a_point_cloud_writes_what_it_can(tmp_path, average_path):
         assert not (out / "block.dxf").exists() and "no bodice block" in (out / "report.html").read_text()
     else:
         assert (out / "block.dxf").is_file()
+
+
+def test_cli_landmarks(tmp_path, average_path):
+    cfg = tmp_path / "cfg.toml"
+    cfg.write_text("[bust]\ncontour_angle_deg = 30.0\n")
+    r = _run("landmarks", average_path, "--json", tmp_path / "l.json", "--csv", tmp_path / "l.csv",
+             "--config", cfg, "--profile", "study", "--weight", "56.3", "--set", "neck.tilt_max_deg=25")
+    assert r.returncode == 0, r.stderr
+    d = json.loads((tmp_path / "l.json").read_text())
+    assert d["schema"] == "scanblock.landmarks/0.1" and d["units"] == "mm" and d["profile"] == "study"
+    assert len(d["landmarks"]) == 26
+    assert d["parameters"]["bust"]["contour_angle_deg"] == 30.0
+    assert d["parameters"]["neck"]["tilt_max_deg"] == 25.0
+    assert d["shape"]["bmi_source"] == "weight given"
+    assert d["shape"]["bmi"] == pytest.approx(56.3 / 1.6**2, rel=1e-3)
+    rows = (tmp_path / "l.csv").read_text().splitlines()
+    assert len(rows) == 27 and rows[0].startswith("id,x,y,z")
+    for bad in (["--profile", "nosuch"], ["--weight", "-3"], ["--config", tmp_path / "none.toml"],
+                ["--set", "neck"], ["--set", "neck.tilt_max_deg=abc"]):
+        out = tmp_path / "never.json"
+        r = _run("landmarks", average_path, "--json", out, *bad)
+        assert r.returncode == 2, bad
+        assert len(r.stderr.strip().splitlines()) == 1 and r.stderr.startswith("scanblock: error:")
+        assert not out.exists()
+
+
+def test_cli_measure_writes_every_file(tmp_path, average_path):
+    out = {k: tmp_path / f"m.{k}" for k in ("json", "csv", "smis", "fs")}
+    cmd = [sys.executable, "-m", "scanblock.cli", "measure", str(average_path), "--json", str(out["json"]),
+           "--csv", str(out["csv"]), "--seamly2d", str(out["smis"]), "--freesewing", str(out["fs"])]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    data = json.loads(out["json"].read_text())
+    assert data["schema"] == "scanblock.measurements/0.1"
+    assert data["landmarks"]["schema"] == "scanblock.landmarks/0.1"
+    assert data["measurements"]["bust_girth"]["kind"] == "large_girth"
+    rows = out["csv"].read_text().splitlines()
+    assert rows[0].startswith("id,value") and len(rows) == len(CATALOGUE) + 1
+    fs = json.loads(out["fs"].read_text())
+    assert fs["measurements"]["chest"] == pytest.approx(data["measurements"]["bust_girth"]["value"], abs=0.05)
+    p = subprocess.run([sys.executable, "-m", "scanblock.cli", "measure", str(tmp_path / "nope.ply"),
+                        "--json", str(tmp_path / "x.json")], capture_output=True, text=True)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and not (tmp_path / "x.json").exists()

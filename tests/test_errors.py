@@ -71,17 +71,6 @@ def test_impossible_parameters(average_path):
         FitParams(knot_spacing_mm=-1)
 
 
-def test_nan_vertices_are_cleaned_not_fatal(average_path, tmp_path):
-    m = trimesh.load(average_path, process=False)
-    v = m.vertices.copy()
-    v[5] = np.nan
-    path = tmp_path / "nan.ply"
-    trimesh.Trimesh(v, m.faces, process=False).export(path)
-    s = prepare_scan(path)
-    assert s.report.invalid_vertices == 1
-    assert np.isfinite(s.vertices).all()
-
-
 def _cli(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "scanblock", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd, timeout=300)

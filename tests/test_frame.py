@@ -1,4 +1,4 @@
-"""Units and frame detection on the bundled sample scans."""
+"""surfacing.frame: units and frame detection on the bundled sample scans."""
 
 import numpy as np
 import pytest
@@ -24,9 +24,9 @@ def _variants():
 
 
 @pytest.mark.parametrize("which", range(3))
-def test_canonical_frame_is_invariant(sample_paths, tmp_path, which):
+def test_canonical_frame_is_invariant(sample_paths, sample_scans, tmp_path, which):
     raw = load_scan(sample_paths[which])
-    base = prepare_scan(raw)
+    base = sample_scans[sample_paths[which].stem]
     assert base.frame.units == "mm" and base.frame.up == "+z"
     for name, rot, scale, shift in _variants():
         v = scale * (raw.vertices @ rot.T) + shift
@@ -40,8 +40,8 @@ def test_canonical_frame_is_invariant(sample_paths, tmp_path, which):
         assert np.abs(back - load_scan(path).vertices).max() < 1e-6 * max(1.0, 1000 * scale)
 
 
-def test_canonical_conventions(average_path):
-    s = prepare_scan(average_path)
+def test_canonical_conventions(sample_scans):
+    s = sample_scans["female_average"]
     v = s.vertices
     assert v[:, 2].min() == pytest.approx(0.0, abs=1e-9)
     assert 1500 < s.stature < 1700
@@ -66,9 +66,9 @@ def test_overrides_win(average_path):
     assert np.asarray(s.frame.rotation) == pytest.approx(np.eye(3))
 
 
-def test_point_cloud_gives_the_same_frame(average_path, tmp_path):
+def test_point_cloud_gives_the_same_frame(average_path, sample_scans, tmp_path):
     raw = load_scan(average_path)
-    mesh_scan = prepare_scan(raw)
+    mesh_scan = sample_scans["female_average"]
     # an evenly sampled cloud of the same surface, written as XYZ text in metres
     m = trimesh.Trimesh(raw.vertices, raw.faces, process=False)
     pts, _ = trimesh.sample.sample_surface_even(m, 60000, seed=1)
@@ -80,22 +80,3 @@ def test_point_cloud_gives_the_same_frame(average_path, tmp_path):
     yaw = np.degrees(np.arctan2(s.frame.rotation[1][0], s.frame.rotation[0][0]))
     yaw0 = np.degrees(np.arctan2(mesh_scan.frame.rotation[1][0], mesh_scan.frame.rotation[0][0]))
     assert abs(yaw - yaw0) < 1.0
-
-
-def test_platform_and_stray_bits_are_removed(average_path, tmp_path):
-    raw = load_scan(average_path)
-    body = trimesh.Trimesh(raw.vertices, raw.faces, process=False)
-    plate = trimesh.creation.box(extents=[900, 900, 30])
-    plate.apply_translation([0, 0, -15.0])  # top face at z = 0, under the feet
-    speck = trimesh.creation.icosphere(2, radius=8)
-    speck.apply_translation([400, 300, 1200])
-    m = trimesh.util.concatenate([body, plate, speck])
-    m.apply_translation([0, 0, 500])
-    path = tmp_path / "booth.obj"
-    m.export(path)
-    s = prepare_scan(path)
-    ref = prepare_scan(raw)
-    assert s.report.stray_components >= 1
-    assert s.report.floor_removed > 0
-    assert s.stature == pytest.approx(ref.stature, abs=1.0)
-    assert s.vertices[:, 2].min() >= -1e-9

@@ -1,4 +1,4 @@
-"""Every supported format loads to the same body."""
+"""surfacing.loading: every supported format loads to the same body."""
 
 import numpy as np
 import pytest
@@ -8,12 +8,17 @@ from surfacing import body_sections, load_scan, prepare_scan
 
 
 @pytest.fixture(scope="module")
-def reference(average_path):
-    return prepare_scan(average_path)
+def reference(sample_scans):
+    return sample_scans["female_average"]
+
+
+@pytest.fixture(scope="module")
+def reference_sections(reference):
+    return body_sections(reference)
 
 
 @pytest.mark.parametrize("ext", ["obj", "stl", "off", "glb", "ply"])
-def test_mesh_formats_agree(average_path, tmp_path, reference, ext):
+def test_mesh_formats_agree(average_path, tmp_path, reference, reference_sections, ext):
     m = trimesh.load(average_path, process=False)
     path = tmp_path / f"body.{ext}"
     m.export(path)
@@ -23,7 +28,7 @@ def test_mesh_formats_agree(average_path, tmp_path, reference, ext):
     assert s.stature == pytest.approx(reference.stature, abs=1e-3)
     # the same sections: chains must close through shared edges in every format
     _, curves = body_sections(s)
-    _, ref_curves = body_sections(reference)
+    _, ref_curves = reference_sections
     assert len(curves) == len(ref_curves)
     assert not any(c.bridged for c in curves)
     g = np.array([c.girth for c in curves])
@@ -32,7 +37,7 @@ def test_mesh_formats_agree(average_path, tmp_path, reference, ext):
 
 
 @pytest.mark.parametrize("ext", ["ply", "csv", "xyz"])
-def test_point_cloud_formats(average_path, tmp_path, reference, ext):
+def test_point_cloud_formats(average_path, tmp_path, reference, reference_sections, ext):
     m = trimesh.load(average_path, process=False)
     pts, _ = trimesh.sample.sample_surface_even(m, 80000, seed=2)
     path = tmp_path / f"cloud.{ext}"
@@ -48,7 +53,7 @@ def test_point_cloud_formats(average_path, tmp_path, reference, ext):
     assert s.stature == pytest.approx(reference.stature, abs=3.0)
     # waist-level torso girth from the cloud within 1.5 % of the mesh's
     _, curves = body_sections(s)
-    _, ref = body_sections(reference)
+    _, ref = reference_sections
     gz = {round(c.plane.origin[2] - curves[0].plane.origin[2]): c.girth for c in curves}
     near = [c for c in ref if 990 < c.plane.origin[2] < 1010]
     cloud_near = [c for c in curves if 990 < c.plane.origin[2] < 1010]

@@ -1,4 +1,6 @@
-"""Shape factors of Table 2 from landmarks placed at known angles, and their groups."""
+"""landmarks.shape: the shape factors of Table 2 from landmarks placed at known
+angles and their groups, the centre back length and the scan volume against
+trimesh, and the BMI of the samples."""
 
 import math
 
@@ -6,16 +8,16 @@ import numpy as np
 import pytest
 import trimesh
 
-from landmarks import find_landmarks
+from landmarks.body import Body
 from landmarks.params import ShapeParams, WaistParams
 from landmarks.results import Landmark
-from landmarks.shape import _group, centre_back_length, shape_factors
-from surfacing import ParameterError, prepare_scan
+from landmarks.shape import _group, centre_back_length, scan_volume_l, shape_factors
+from surfacing import ParameterError
 
 
 @pytest.fixture(scope="module")
-def average(average_path):
-    return find_landmarks(prepare_scan(average_path))
+def average(landmark_results):
+    return landmark_results["female_average"]
 
 
 def _placed(res, neck_deg: float, shoulder_deg: float, upper_deg: float) -> dict[str, Landmark]:
@@ -104,3 +106,28 @@ def test_shape_and_waist_parameters_are_checked():
         with pytest.raises(ParameterError):
             WaistParams(**bad)
     WaistParams(min_sections=4)
+
+
+@pytest.mark.parametrize("name", ["female_thin", "female_high_bmi"])
+def test_section_volume_matches_the_mesh_volume(sample_scans, name):
+    scan = sample_scans[name]
+    mesh = trimesh.Trimesh(scan.vertices, scan.faces, process=False)
+    assert mesh.is_watertight
+    v = scan_volume_l(Body(scan), ShapeParams())
+    assert v == pytest.approx(mesh.volume / 1e6, abs=0.05)
+    # coarser leg sections change the result only a little; a wrong slab join would not
+    v10 = scan_volume_l(Body(scan), ShapeParams(volume_spacing_mm=10.0))
+    assert v10 == pytest.approx(mesh.volume / 1e6, abs=0.1)
+
+
+def test_bmi_from_volume_matches_the_generated_bodies(landmark_results):
+    # make_sample_scans.py tuned the bodies to BMI 17.5 / 22 / 29.5 (volume x 1010 kg/m^3)
+    want = {"female_thin": 17.5, "female_average": 22.0, "female_high_bmi": 29.5}
+    for name, r in landmark_results.items():
+        assert r.factors.bmi == pytest.approx(want[name], abs=0.2)
+    assert [landmark_results[n].factors.groups["bmi"] for n in want] == ["thin", "normal", "obese"]
+    # the samples hold their arms apart (make_sample_scans.py's A pose): measured
+    # gaps are positive and put every body in the "apart" group
+    for r in landmark_results.values():
+        assert r.factors.arm_gap_mm is not None and r.factors.arm_gap_mm > 5.0
+        assert r.factors.groups["arms"] == "apart"

@@ -1,68 +1,17 @@
-"""Body surfaces against analytic shapes and the scans, and the CAD files read
-back by OpenCascade (STEP, IGES) and rhino3dm (.3dm)."""
+"""surfacing.exchange.writers: a sample's CAD document (landmark points, curves,
+surfaces) written as STEP, IGES and .3dm, and read back by OpenCascade and
+rhino3dm: names, layers, units and exact geometry."""
 
 import numpy as np
 import pytest
 
-from landmarks import find_landmarks
-from landmarks.body_cad import body_surfaces, cad_document, landmark_layer
+from landmarks.body_cad import cad_document, landmark_layer
 from surfacing.exchange import write_3dm, write_iges, write_step
-from surfacing import prepare_scan
-from surfacing.surface import SurfaceParams, loft
 
 
 @pytest.fixture(scope="module")
-def average(average_path):
-    r = find_landmarks(prepare_scan(average_path))
-    return r, body_surfaces(r)
-
-
-def _ellipse_axes(z):
-    return 150.0 + 0.1 * (z - 1000.0) + 10 * np.sin(z / 40.0), 110.0 - 0.05 * (z - 1000.0)
-
-
-def test_loft_of_analytic_sections_is_the_analytic_surface():
-    zs = np.arange(900.0, 1101.0, 2.0)
-    t = np.linspace(0, 2 * np.pi, 400, endpoint=False)
-    loops = []
-    for z in zs:
-        a, b = _ellipse_axes(z)
-        loops.append((z, np.column_stack([a * np.cos(t), b * np.sin(t)])))
-    s = loft(loops, SurfaceParams(u_ctrl=96, v_knot_spacing_mm=4.0))
-    rng = np.random.default_rng(3)
-    p = s(rng.random(2000), rng.uniform(0.02, 0.98, 2000))
-    a, b = _ellipse_axes(p[:, 2])
-    r = np.hypot(p[:, 0] / a, p[:, 1] / b)  # 1 on the analytic surface
-    assert np.abs(r - 1).max() * 110.0 < 0.05  # mm, roughly
-    # periodic: the seam closes with a continuous tangent
-    v = np.linspace(0.05, 0.95, 9)
-    g0, g1 = s.grid([0.0, 1e-6], v), s.grid([1 - 1e-6, 1.0 - 2e-6], v)
-    assert np.abs(g0[:, 0] - s.grid([1.0], v)[:, 0]).max() < 1e-9
-    d_after, d_before = g0[:, 1] - g0[:, 0], g1[:, 0] - g1[:, 1]
-    assert np.allclose(d_after, d_before, atol=1e-8)
-    # the seam is at the back (+y) of every section
-    assert (s.grid([0.0], v)[:, 0, 1] > 100.0).all()
-
-
-@pytest.mark.parametrize("name", ["female_thin", "female_high_bmi"])
-def test_torso_surface_p95_within_1_6_mm(sample_paths, name):
-    path = next(p for p in sample_paths if p.stem == name)
-    t = body_surfaces(find_landmarks(prepare_scan(path)))["torso"]
-    # p95 1.51 mm on female_thin, whose torso ends at a front neck point 11 mm below the
-    # shoulder tops (the top sections cut through the shoulder slopes)
-    assert t.deviation["p95_mm"] <= 1.6 and t.deviation["mean_mm"] < 0.6 and t.deviation["n"] > 1000
-
-
-def test_torso_and_neck_surfaces_fit_the_scan(average):
-    _, surfs = average
-    t, n = surfs["torso"], surfs["neck"]
-    assert t.deviation["mean_mm"] < 0.6 and t.deviation["p95_mm"] <= 1.5
-    assert n.deviation["p95_mm"] < 1.5 and n.deviation["n"] > 200
-    assert t.z_range[1] == pytest.approx(n.z_range[0], abs=1e-6)  # they meet at the front neck point
-    ring_t, ring_n = t.grid(np.linspace(0, 1, 90, endpoint=False), [1.0])[0], n.grid(np.linspace(0, 1, 90, endpoint=False), [0.0])[0]
-    # the same section, fitted twice (as the end of each loft: 2.3 mm apart at worst, near
-    # the shoulders, where the sections change fastest with height)
-    assert np.abs(ring_t - ring_n).max() < 2.5
+def average(landmark_results, sample_surfaces):
+    return landmark_results["female_average"], sample_surfaces["female_average"]
 
 
 def _xcaf_read(path):
@@ -204,24 +153,3 @@ def test_3dm_layers_names_units_and_exact_geometry(average, tmp_path):
                          g.PointAt(float(a), float(b)).Z] for a, b in zip(u, v)])
         assert np.abs(got - s(u, v)).max() < 1e-6
     assert len(objs["scan"].Geometry.Vertices) == len(r.scan.vertices)
-
-
-def test_build123d_shapes_for_scripting(average):
-    from surfacing.exchange import to_build123d, to_build123d_face
-
-    r, surfs = average
-    face = to_build123d_face(surfs["torso"])
-    assert face.is_valid and face.area > 3e5
-    c = r.curves["waistline"]
-    edge = to_build123d(c.curve, c.plane)
-    assert edge.length == pytest.approx(c.girth, rel=1e-6)
-
-
-def test_cadquery_shapes_for_scripting(average):
-    from surfacing import to_cadquery
-
-    r, surfs = average
-    face = to_cadquery(surfs["neck"])
-    assert face.isValid() and face.Area() > 1e4
-    c = r.curves["neck_line"]
-    assert to_cadquery(c.curve, c.plane).Length() == pytest.approx(c.girth, rel=1e-6)

@@ -1,14 +1,14 @@
-"""Height ranges: where a landmark's criterion is flat to within a tolerance."""
+"""landmarks.body: height ranges (where a landmark's criterion is flat to within a
+tolerance) and runs of sections across the seam, on analytic scores and the
+sample."""
 
 import json
 
 import numpy as np
 import pytest
 
-from landmarks import find_landmarks
 from landmarks.body import flat_range, run_order
 from landmarks.params import LandmarkParams, ParameterError
-from surfacing import prepare_scan
 
 RANGED = ("front_neck", "back_waist", "bust_left", "bust_right", "back_protrusion_left", "back_protrusion_right")
 
@@ -37,17 +37,12 @@ def test_run_order_keeps_a_run_across_the_seam():
     assert run_order(sel).tolist() == [8, 9, 0, 1]
 
 
-@pytest.fixture(scope="module")
-def scan(average_path):
-    return prepare_scan(average_path)
-
-
-def test_ranges_nest_and_shrink_with_the_tolerance(scan):
+def test_ranges_nest_and_shrink_with_the_tolerance(sample_landmarks):
     widths = {}
     ranges = {}
     for tol in (0.1, 1.0, 4.0):
         p = LandmarkParams().with_overrides({"confidence.flat_tolerance_mm": tol})
-        res = find_landmarks(scan, params=p)
+        res = sample_landmarks("female_average", p)
         ranges[tol] = {k: res.landmarks[k].height_range for k in RANGED}
         widths[tol] = {k: r[1] - r[0] for k, r in ranges[tol].items()}
     for k in RANGED:
@@ -58,8 +53,8 @@ def test_ranges_nest_and_shrink_with_the_tolerance(scan):
         assert widths[0.1][k] < 0.5 * widths[1.0][k] + 2.0, k
 
 
-def test_ranges_are_in_the_json_and_bad_tolerances_are_refused(scan):
-    res = find_landmarks(scan)
+def test_ranges_are_in_the_json_and_bad_tolerances_are_refused(landmark_results):
+    res = landmark_results["female_average"]
     d = json.loads(json.dumps(res.to_dict()))
     for k in RANGED:
         # the JSON carries the finder's range, not one rebuilt around the point

@@ -1,4 +1,5 @@
-"""Validation tables (study Tables 5-10, ISO 20685-1) on synthetic data with a known bias."""
+"""scanblock.validation: the validation tables (study Tables 5-10, ISO 20685-1) on
+synthetic data with a known bias."""
 
 import csv
 import subprocess
