@@ -137,7 +137,9 @@ def _parser() -> argparse.ArgumentParser:
                         "(ID: the file's stem)")
     p.add_argument("--reference", required=True,
                    help="CSV, one row per subject (ID: the scan file's stem), one column per landmark ID "
-                        "holding its height above the floor")
+                        "holding its height above the floor; or another scanner's landmarks: a Size Stream "
+                        "landmark export, a CAESAR .lnd file or a folder of them (mapped through each scan's "
+                        "frame; --id and --units do not apply)")
     p.add_argument("--out", required=True, help="the profile TOML to write")
     p.add_argument("--id", dest="id_column", help="subject ID column (default: the first column)")
     p.add_argument("--units", choices=["mm", "cm", "m", "in"], default="mm", help="units of the reference heights")
@@ -158,7 +160,13 @@ def _parser() -> argparse.ArgumentParser:
                        description="Per measurement and group: n, means, mean difference, SD, paired t-test, "
                                    "95 % CI and whether it lies inside the ISO 20685-1 maximum allowable error.")
     p.add_argument("measured", help="CSV of measured values, one row per subject")
-    p.add_argument("reference", help="CSV of reference values, same subject IDs and column names")
+    p.add_argument("reference", help="CSV of reference values, same subject IDs and column names; or a Size "
+                                     "Stream landmark export, a CAESAR .lnd file or a folder of them (heights "
+                                     "above the floor of the landmarks and of the height measurements)")
+    p.add_argument("--scans", nargs="+", metavar="PATH",
+                   help="for a landmark-file reference: the scans, landmark JSON files or folders of them whose "
+                        "frames place each subject's reference points (default: NAME/landmarks.json beside the "
+                        "measured CSV, a scanblock batch folder)")
     p.add_argument("--by", help="group column (in either file)")
     p.add_argument("--id", dest="id_column", help="subject ID column (default: the first column)")
     p.add_argument("--units", choices=["mm", "cm", "m", "in"], default="mm", help="units of both files")
@@ -318,7 +326,7 @@ def _cmd_validate(args) -> int:
         if not sep:
             raise ParameterError(f"--tolerance takes COLUMN=VALUE, got {t!r}")
     md, files = run_validate(args.measured, args.reference, args.out, args.by, args.id_column, args.units,
-                             args.default_tolerance, tol, plots=not args.no_plots)
+                             args.default_tolerance, tol, plots=not args.no_plots, scans=args.scans)
     print(md, end="")
     for f in files:
         print(f"wrote {f}")

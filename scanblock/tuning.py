@@ -23,6 +23,8 @@ from landmarks import find_landmarks
 from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError, prepare_scan
 
 from .output import write_text
+from .reference import detect_format, read_reference, subject_id
+from .reference_frame import canonical_points, height_row, json_canonical_points, landmark_json_names, read_landmark_json
 from .validation import UNIT_MM, read_table
 
 #: Files taken as scans (CSV and TXT point clouds are not: a CSV is more likely a table).
@@ -94,6 +96,40 @@ def read_sample(path: Path, ids: set[str]) -> Sample | None:
     return Sample(name, dict(d.get("shape", {}).get("groups", {})), z, {})
 
 
+def reference_samples(reference: str | os.PathLike, scans: list[Path], files: list[Path],
+                      params: CalibrationParams) -> list[Sample]:
+    """Samples against a Size Stream export or a CAESAR .lnd file
+    (:mod:`scanblock.reference`): each subject's reference points are mapped
+    through the frame of its own scan (a scan given: the frame detected when it
+    is landmarked here; a landmark file: the frame it records), and their
+    heights above the floor are the reference.  Only the reference's rows of
+    the subjects given are read."""
+    jsons = [(f, d) for f in files if (d := read_landmark_json(f)) is not None]
+    names = [f.name for f in scans] + [n for f, d in jsons for n in landmark_json_names(f, d)]
+    ref = read_reference(reference, {subject_id(n) for n in names})
+    samples: list[Sample] = []
+    seen: set[str] = set()
+    for f in scans:
+        key = ref.key_for(f.name)
+        if key is None or key in seen:
+            continue
+        res = find_landmarks(prepare_scan(f), profile="none")
+        z = {k: float(l.position[2]) for k, l in res.landmarks.items() if l.found}
+        refz = {k: v for k, v in height_row(canonical_points(ref, key, scan=res.scan)).items() if k in LANDMARK_IDS}
+        samples.append(Sample(key, dict(res.factors.groups), z, refz, scan_variants(res, params)))
+        seen.add(key)
+    for f, d in jsons:
+        key = next((k for k in map(ref.key_for, landmark_json_names(f, d)) if k is not None), None)
+        if key is None or key in seen:
+            continue
+        z = {k: float(v["uncorrected_canonical_mm"][2]) for k, v in d.get("details", {}).items()
+             if v.get("uncorrected_canonical_mm") is not None}
+        refz = {k: v for k, v in height_row(json_canonical_points(ref, key, f, d)).items() if k in LANDMARK_IDS}
+        samples.append(Sample(key, dict(d.get("shape", {}).get("groups", {})), z, refz))
+        seen.add(key)
+    return samples
+
+
 def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike, out: str | os.PathLike,
                   id_column: str | None = None, units: str = "mm", name: str | None = None,
                   params: CalibrationParams = CalibrationParams(), description: str | None = None) -> str:
@@ -104,7 +140,9 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
             folder of them (named by their stem; these also tune the girth
             deviation).
         reference: CSV, one row per subject (IDs: scan file stems), one column
-            per landmark ID with its reference height above the floor.
+            per landmark ID with its reference height above the floor; or a
+            Size Stream landmark export or a CAESAR .lnd file
+            (:func:`reference_samples`; ``id_column`` and ``units`` do not apply).
         out: the profile file to write.
         id_column, units: of the CSV.
         name: the profile's name (default: the output file's stem).
@@ -116,18 +154,25 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         A Markdown summary: the rules and each landmark's differences before
         and after (in-sample).
     """
-    table = read_table(reference, id_column)
-    scale = UNIT_MM[units]
-    cols = [c for c in table.columns if c in LANDMARK_IDS]
-    if not cols:
-        raise ParameterError(f"{reference}: no landmark columns (expected IDs such as back_neck, bust_left)")
-    samples = []
-    scans, files = calibration_inputs(inputs)
-    for f in scans + files:
-        s = scan_sample(f, set(table.values), params) if f in scans else read_sample(f, set(table.values))
-        if s is not None:
-            ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}
-            samples.append(Sample(s.name, s.groups, s.measured, ref, s.variants))
+    if detect_format(reference) is not None:
+        if not Path(reference).is_file():
+            raise ScanNotFoundError(f"{reference}: no such file")
+        scans, files = calibration_inputs(inputs)
+        samples = reference_samples(reference, scans, files, params)
+        cols = [c for c in LANDMARK_IDS if any(c in s.reference for s in samples)]
+    else:
+        table = read_table(reference, id_column)
+        scale = UNIT_MM[units]
+        cols = [c for c in table.columns if c in LANDMARK_IDS]
+        if not cols:
+            raise ParameterError(f"{reference}: no landmark columns (expected IDs such as back_neck, bust_left)")
+        samples = []
+        scans, files = calibration_inputs(inputs)
+        for f in scans + files:
+            s = scan_sample(f, set(table.values), params) if f in scans else read_sample(f, set(table.values))
+            if s is not None:
+                ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}
+                samples.append(Sample(s.name, s.groups, s.measured, ref, s.variants))
     if len(samples) < params.min_group_n:
         raise ParameterError(f"only {len(samples)} landmark files or scans match subjects of {reference}; "
                              f"calibration needs at least {params.min_group_n}")

@@ -8,6 +8,13 @@ Inputs are two CSV files with one row per subject: a subject ID column
 (default: the first column) and one column per measurement, in the same
 units.  Columns whose names are measurement IDs of the catalogue get their
 ISO tolerance; others take ``default_tolerance_mm`` unless given one.
+
+The reference may also be another scanner's landmarks (a Size Stream export
+or a CAESAR ``.lnd`` file, :mod:`scanblock.reference`): they become a table
+of heights above the floor (one column per landmark ID and per height
+measurement, such as ``back_neck_height``), each subject's points mapped
+through the frame of its scan (the scans or landmark files given, or those of
+the ``scanblock batch`` folder the measured CSV lies in).
 """
 
 from __future__ import annotations
@@ -28,6 +35,8 @@ from surfacing import ParameterError, ScanNotFoundError
 from landmarks.measurements import CATALOGUE, ISO_TOLERANCE_MM
 
 from .output import atomic_write, write_text
+from .reference import detect_format, read_reference, subject_id
+from .reference_frame import height_row, source_points
 
 #: Maximum allowable error of columns that are not catalogue measurements (mm):
 #: ISO 20685-1's for heights.
@@ -260,24 +269,69 @@ def bland_altman(path: str | Path, measurement: str, a: np.ndarray, b: np.ndarra
     plt.close(fig)
 
 
+def reference_landmark_table(reference: str | os.PathLike, measured: Table, sources: list | None = None,
+                             measured_path: str | os.PathLike | None = None, units: str = "mm") -> Table:
+    """Reference heights from a Size Stream export or a CAESAR .lnd file, as a
+    table keyed by the measured table's subject IDs.
+
+    Args:
+        reference: the landmark file.
+        measured: the measured table (its IDs name the subjects: scan stems).
+        sources: scans, landmark JSON files or folders of them giving each
+            subject's frame; default: ``NAME/landmarks.json`` beside the
+            measured CSV (a ``scanblock batch`` output folder).
+        measured_path: the measured CSV (for that default).
+        units: of the measured table: the heights are converted to them.
+
+    Raises:
+        ParameterError: no subject of the measured table could be placed.
+    """
+    ref = read_reference(reference, {subject_id(k) for k in measured.values})
+    by_key = {}
+    for mid in measured.values:
+        k = ref.key_for(mid)
+        if k is not None:
+            by_key.setdefault(k, mid)
+    if sources is None:
+        base = Path(measured_path).parent if measured_path is not None else Path(".")
+        sources = [f for f in (base / mid / "landmarks.json" for mid in by_key.values()) if f.is_file()]
+    pts = source_points(ref, list(sources), set(by_key)) if sources else {}
+    if not pts:
+        raise ParameterError(f"{reference}: no subject of the measured file could be placed in the canonical frame "
+                             "(give its scans or landmark files with --scans)")
+    scale = UNIT_MM[units]
+    values = {by_key[k]: {c: v / scale for c, v in height_row(p).items()} for k, p in pts.items()}
+    cols = tuple(dict.fromkeys(c for row in values.values() for c in row))
+    values = {k: {c: row.get(c) for c in cols} for k, row in values.items()}
+    return Table(measured.id_column, cols, values, {k: {} for k in values})
+
+
 def run_validate(measured: str | os.PathLike, reference: str | os.PathLike, out: str | os.PathLike | None = None,
                  by: str | None = None, id_column: str | None = None, units: str = "mm",
                  default_tolerance_mm: float = DEFAULT_TOLERANCE_MM, tolerances: dict[str, float] | None = None,
-                 plots: bool = True) -> tuple[str, list[Path]]:
+                 plots: bool = True, scans: list | None = None) -> tuple[str, list[Path]]:
     """Compare two CSV files and write the report.
 
     Args:
-        measured, reference: CSV files, one row per subject.
+        measured, reference: CSV files, one row per subject; the reference
+            may be a Size Stream export or a CAESAR .lnd file instead
+            (:func:`reference_landmark_table`).
         out: folder for validation.md, validation.csv, validation.html and one
             Bland-Altman PNG per measurement (None: nothing written).
         by: group column; id_column: subject ID column (default: the first).
         units, default_tolerance_mm, tolerances: see :func:`validate`.
         plots: write the Bland-Altman plots.
+        scans: for a landmark-file reference: scans, landmark JSON files or
+            folders of them giving each subject's frame.
 
     Returns:
         (the Markdown report, the files written)
     """
-    m, r = read_table(measured, id_column), read_table(reference, id_column)
+    m = read_table(measured, id_column)
+    if detect_format(reference) is not None:
+        r = reference_landmark_table(reference, m, scans, measured, units)
+    else:
+        r = read_table(reference, id_column)
     rows, pairs = validate(m, r, by, units, default_tolerance_mm, tolerances)
     title = f"Validation of {Path(measured).name} against {Path(reference).name}"
     md = to_markdown(rows, title)
