@@ -41,6 +41,18 @@ def _prominent(c, d: np.ndarray, sgn: float, x_limit: float | None) -> np.ndarra
     return pts[k]
 
 
+def _bust_row(vals: np.ndarray) -> int:
+    """Index of the bust section among ``vals`` (prominence per section, from
+    low to high): the most prominent, unless that is the lowest section and an
+    interior local maximum exists (the belly below the breast), then the most
+    prominent interior local maximum."""
+    k = int(np.argmax(vals))
+    if k != 0 or len(vals) < 3:
+        return k
+    inner = [i for i in range(1, len(vals) - 1) if vals[i] >= vals[i - 1] and vals[i] >= vals[i + 1]]
+    return max(inner, key=lambda i: vals[i]) if inner else k
+
+
 def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
               axilla_x: float | None = None, tol: float = ConfidenceParams.flat_tolerance_mm) -> Landmark:
     """The bust point of one side (medial of the temporary axilla ``axilla_x``
@@ -48,7 +60,9 @@ def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
     sgn = 1.0 if side == "left" else -1.0
     a = np.radians(p.contour_angle_deg)
     d = np.array([sgn * np.sin(a), -np.cos(a), 0.0])
-    lo, hi = axilla_z - p.range_below_axilla_mm[1], axilla_z - p.range_below_axilla_mm[0]
+    stature = body.scan.stature
+    lo = max(axilla_z - p.range_below_axilla_mm[1], p.height_fraction[0] * stature)
+    hi = min(axilla_z - p.range_below_axilla_mm[0], p.height_fraction[1] * stature)
     rows = []
     for i, z in enumerate(body.heights):
         if lo <= z <= hi:
@@ -61,7 +75,7 @@ def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
     if len(rows) < 3:
         return Landmark.missing(lid, "no bust sections below the axilla")
     vals = np.array([r[1] for r in rows])
-    k = int(np.argmax(vals))
+    k = _bust_row(vals)
     span = flat_range(np.array([r[0] for r in rows]), vals, k, tol)
     if k in (0, len(rows) - 1):
         return Landmark.at(lid, rows[k][2], f"most prominent point along the {p.contour_angle_deg:g} deg contour normal",

@@ -39,6 +39,10 @@ class WaistParams(Params, group="waist"):
 
     Attributes:
         range_margin_mm: the search stops this far short of axilla and crotch, mm.
+        height_fraction: (from, to) fractions of stature the back waist point
+            lies within (a waist is no lower or higher on a woman).
+        profile_floor_fraction: the back centre profile starts no lower than
+            this fraction of stature, whatever the crotch height.
         midline_x_mm: the back and front centre points are read where the
             section crosses the mid-sagittal plane x = this, mm.
         recess: "back_plane": the back waist is the deepest point below the
@@ -52,6 +56,8 @@ class WaistParams(Params, group="waist"):
     """
 
     range_margin_mm: float = param(40.0, ge=0.0, le=300.0)
+    height_fraction: tuple[float, float] = span((0.52, 0.70), ge=0.0, le=1.0)
+    profile_floor_fraction: float = param(0.45, ge=0.0, le=1.0)
     midline_x_mm: float = param(0.0, ge=-100.0, le=100.0)
     recess: str = param("back_plane", choices=("back_plane", "minimum"))
     back_plane_min_cos: float = param(0.5, ge=0.0, lt=1.0)
@@ -66,10 +72,14 @@ class BustParams(Params, group="bust"):
         contour_angle_deg: the contour planes are turned this far outward from
             the coronal plane, deg (study: 35).
         range_below_axilla_mm: (from, to) depth below the temporary axilla searched, mm.
+        height_fraction: (from, to) fractions of stature the search keeps
+            within as well.  A maximum at the band's lower end is taken only
+            where no section inside the band is a local maximum.
     """
 
     contour_angle_deg: float = param(35.0, ge=0.0, le=90.0)
     range_below_axilla_mm: tuple[float, float] = span((20.0, 200.0), ge=0.0, le=600.0)
+    height_fraction: tuple[float, float] = span((0.64, 0.80), ge=0.0, le=1.0)
 
 
 @dataclass(frozen=True)

@@ -64,11 +64,13 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
     return out, c
 
 
-def _deepest_below_back_plane(prof: OpenCurve, min_cos: float,
-                              tol: float) -> tuple[np.ndarray, tuple[float, float]] | None:
+def _deepest_below_back_plane(prof: OpenCurve, min_cos: float, tol: float,
+                              window: tuple[float, float] = (-np.inf, np.inf),
+                              ) -> tuple[np.ndarray, tuple[float, float]] | None:
     """The point of the back profile (y, z) deepest inside the back plane (the
     longest back-facing convex hull edge, resting on buttocks and shoulder
-    blades), and the heights where the depth is within ``tol`` of it."""
+    blades) within the heights ``window``, and the heights where the depth is
+    within ``tol`` of it."""
     q = prof(np.linspace(0.0, 1.0, 2000))
     # the back plane: the longest hull edge facing backwards (+y)
     edges = hull_edges(q, (1.0, 0.0), min_cos)
@@ -76,7 +78,7 @@ def _deepest_below_back_plane(prof: OpenCurve, min_cos: float,
         return None
     nrm, off, simplex = max(edges, key=lambda e: float(np.linalg.norm(q[e[2][0]] - q[e[2][1]])))
     z0, z1 = sorted(q[simplex, 1])
-    inside = (q[:, 1] > z0) & (q[:, 1] < z1)
+    inside = (q[:, 1] > z0) & (q[:, 1] < z1) & (q[:, 1] >= window[0]) & (q[:, 1] <= window[1])
     if not inside.any():
         return None
     d = np.where(inside, -(q @ nrm + off), -np.inf)
@@ -88,8 +90,10 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams,
                tol: float = ConfidenceParams.flat_tolerance_mm) -> WaistResult:
     """Find back, front and side waist points between the axilla and the crotch
     (``tol``: criterion tolerance of the back waist's height range, mm)."""
-    lo = body.scan.crotch_height + p.range_margin_mm
+    stature = body.scan.stature
+    lo = max(body.scan.crotch_height + p.range_margin_mm, p.profile_floor_fraction * stature)
     hi = axilla_z - p.range_margin_mm
+    window = (p.height_fraction[0] * stature, p.height_fraction[1] * stature)
     zs, ys = [], []
     for i, z in enumerate(body.heights):
         if lo <= z <= hi:
@@ -104,13 +108,16 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams,
         return _missing("too few waist sections cross the mid-sagittal plane")
     prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)
     warn: tuple[str, ...] = ()
-    hit = _deepest_below_back_plane(prof, p.back_plane_min_cos, tol) if p.recess == "back_plane" else None
+    hit = _deepest_below_back_plane(prof, p.back_plane_min_cos, tol, window) if p.recess == "back_plane" else None
     span = None
     if hit is not None:
         (y_b, z_b), span = hit
         method = "deepest point of the back centre profile below the back plane"
     else:
         _, minima = prof.extremes_along([1.0, 0.0])
+        zm = prof(minima)[:, 1] if len(minima) else np.zeros(0)
+        if ((zm >= window[0]) & (zm <= window[1])).any():
+            minima = minima[(zm >= window[0]) & (zm <= window[1])]
         if len(minima):
             pts = prof(minima)
             y_b, z_b = pts[int(np.argmin(pts[:, 0]))]

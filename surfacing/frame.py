@@ -32,8 +32,13 @@ class FrameParams(Params):
             horizontal principal axes fix the yaw and whose centroid becomes x = y = 0.
         feet_band: (from, to) fractions of stature holding the feet.
         shin_band: (from, to) fractions of stature holding the lower legs.
-        min_aspect: stature over the largest horizontal extent below which
-            the geometry is no standing person.
+        min_aspect: stature over the body's typical width (the median over
+            height bands of the horizontal extent, so arms held out do not
+            count) below which the geometry is no standing person.
+        end_band: fraction of the height axis at each end whose horizontal
+            spread tells the feet (wide: two feet) from the head top (a small cap).
+        end_spread_ratio: the feet end's spread must exceed the other end's by
+            this factor to decide the up direction; else the area centroid decides.
         leg_bands: fractions of stature where two separate legs are looked for.
         leg_gap_mm: width of the empty strip between the legs that proves two legs, mm.
         leg_slab: half-thickness of the slab searched, as a fraction of stature.
@@ -47,6 +52,8 @@ class FrameParams(Params):
     feet_band: tuple[float, float] = span((0.0, 0.03), ge=0.0, le=1.0)
     shin_band: tuple[float, float] = span((0.08, 0.14), ge=0.0, le=1.0)
     min_aspect: float = param(1.5, gt=0.0, le=20.0)
+    end_band: float = param(0.04, gt=0.0, le=0.2)
+    end_spread_ratio: float = param(1.5, ge=1.0, le=10.0)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
     leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
     leg_slab: float = param(0.02, gt=0.0, le=0.5)
@@ -153,6 +160,38 @@ def _weights(vertices: np.ndarray, faces: np.ndarray | None,
     return cen, area
 
 
+def _end_spread(pts: np.ndarray, w: np.ndarray, axis: int, lo: float, hi: float) -> float:
+    """Weighted RMS distance across ``axis`` from the centroid of the points
+    whose ``axis`` coordinate lies in [lo, hi] (0 where there are none)."""
+    sel = (pts[:, axis] >= lo) & (pts[:, axis] <= hi)
+    if sel.sum() < 3:
+        return 0.0
+    q = np.delete(pts[sel], axis, axis=1)
+    ws = w[sel]
+    d = q - np.average(q, axis=0, weights=ws)
+    return float(np.sqrt(np.average((d * d).sum(axis=1), weights=ws)))
+
+
+def _up_sign(pts: np.ndarray, w: np.ndarray, axis: int, params: FrameParams) -> float:
+    """+1 if the person's head is at the high end of ``axis``, else -1.
+
+    The feet end is wide (two feet, toes forward) and the head end a small
+    cap; where the two ends' spreads do not differ by ``end_spread_ratio``,
+    the surface-area centroid decides (above mid-height: torso, arms and head
+    above, only the legs below).
+    """
+    lo, hi = float(pts[:, axis].min()), float(pts[:, axis].max())
+    band = params.end_band * (hi - lo)
+    bottom = _end_spread(pts, w, axis, lo, lo + band)
+    top = _end_spread(pts, w, axis, hi - band, hi)
+    if bottom > params.end_spread_ratio * top:
+        return 1.0
+    if top > params.end_spread_ratio * bottom:
+        return -1.0
+    c = np.average(pts[:, axis], weights=w)
+    return 1.0 if c >= 0.5 * (lo + hi) else -1.0
+
+
 def _rotation_to_z(up: np.ndarray) -> np.ndarray:
     """The proper axis-permutation rotation taking unit axis ``up`` to +Z."""
     i = int(np.argmax(np.abs(up)))
@@ -211,12 +250,8 @@ def detect_frame(
     else:
         ext = np.ptp(vertices, axis=0)
         i = int(np.argmax(ext))
-        # The body's surface-area centroid lies above mid-height (torso, arms
-        # and head above; only the legs below).
-        c = np.average(pts[:, i], weights=w)
-        mid = 0.5 * (vertices[:, i].min() + vertices[:, i].max())
         up_v = np.zeros(3)
-        up_v[i] = 1.0 if c >= mid else -1.0
+        up_v[i] = _up_sign(pts, w, i, params)
     height_axis = int(np.argmax(np.abs(up_v)))
     extent = float(np.ptp(vertices[:, height_axis]))
     u = resolve_units(extent, units, params)
@@ -272,6 +307,19 @@ def detect_frame(
     return frame
 
 
+def _typical_width(vertices: np.ndarray, bands: int = 20) -> float:
+    """Median over ``bands`` height bands of the largest horizontal extent, mm."""
+    z = vertices[:, 2]
+    edges = np.linspace(z.min(), z.max(), bands + 1)
+    k = np.clip(np.searchsorted(edges, z, side="right") - 1, 0, bands - 1)
+    widths = []
+    for b in range(bands):
+        q = vertices[k == b, :2]
+        if len(q):
+            widths.append(float(np.ptp(q, axis=0).max()))
+    return float(np.median(widths)) if widths else 0.0
+
+
 def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> None:
     """Raise NotAPersonError unless canonical ``vertices`` look like a standing person.
 
@@ -286,9 +334,10 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
             f"not a standing person: stature {stature:.0f} mm is outside {lo:.0f}-{hi:.0f} mm"
         )
     width = float(np.ptp(vertices[:, :2], axis=0).max())
-    if stature < params.min_aspect * width:
+    typical = _typical_width(vertices)
+    if stature < params.min_aspect * typical:
         raise NotAPersonError(
-            f"not a standing person: {stature:.0f} mm tall but {width:.0f} mm wide"
+            f"not a standing person: {stature:.0f} mm tall but {typical:.0f} mm wide"
         )
     for f in params.leg_bands:
         zc = z.min() + f * stature

@@ -80,3 +80,49 @@ def test_point_cloud_gives_the_same_frame(average_path, sample_scans, tmp_path):
     yaw = np.degrees(np.arctan2(s.frame.rotation[1][0], s.frame.rotation[0][0]))
     yaw0 = np.degrees(np.arctan2(mesh_scan.frame.rotation[1][0], mesh_scan.frame.rotation[0][0]))
     assert abs(yaw - yaw0) < 1.0
+
+
+def _bottom_heavy(vertices: np.ndarray) -> np.ndarray:
+    """The sample's vertices plus a dense ring of points around the shins,
+    so that the surface centroid falls below mid-height."""
+    z = vertices[:, 2]
+    lo, hi = z.min(), z.max()
+    shins = vertices[(z > lo + 0.08 * (hi - lo)) & (z < lo + 0.2 * (hi - lo))]
+    extra = np.repeat(shins, 12, axis=0)
+    return np.vstack([vertices, extra])
+
+
+@pytest.mark.parametrize("flip", [False, True])
+def test_up_comes_from_the_feet_not_the_centroid(sample_scans, flip):
+    """With most of the points on the lower legs (as where a long-haired,
+    heavy-legged or bottom-heavy scan puts the centroid below mid-height),
+    the head still goes up: the feet end is wide, the head end a small cap."""
+    from surfacing import detect_frame
+
+    v = _bottom_heavy(sample_scans["female_average"].vertices)
+    c = v[:, 2].mean()
+    assert c < 0.5 * (v[:, 2].min() + v[:, 2].max())  # the centroid rule alone would turn it over
+    if flip:
+        v = v * np.array([1.0, 1.0, -1.0])
+    fr = detect_frame(v)
+    assert fr.up == ("-z" if flip else "+z")
+
+
+def test_a_pose_arms_are_no_reason_to_refuse(sample_scans):
+    """Arms held out widen a person to about her stature at hand level, not
+    over her height: the typical (median) width decides, and a cube is still refused."""
+    from surfacing import NotAPersonError
+    from surfacing.frame import check_person
+
+    v = sample_scans["female_average"].vertices.copy()
+    z = v[:, 2]
+    stature = z.max() - z.min()
+    t = np.linspace(0.0, 1.0, 400)
+    for sign in (1.0, -1.0):  # two straight arms from the shoulders out to 1.1 m apart
+        arm = np.column_stack([sign * (180 + t * 370), np.zeros_like(t), 0.8 * stature - t * 330])
+        v = np.vstack([v, arm])
+    assert np.ptp(v[:, 0]) > 1000 and stature < 1.5 * np.ptp(v[:, 0])
+    check_person(v)
+    g = np.random.default_rng(0).random((5000, 3)) * 1500.0
+    with pytest.raises(NotAPersonError, match="wide"):
+        check_person(g)
