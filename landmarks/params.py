@@ -71,14 +71,15 @@ class BustParams(Params, group="bust"):
     Attributes:
         contour_angle_deg: the contour planes are turned this far outward from
             the coronal plane, deg (study: 35).
-        range_below_axilla_mm: (from, to) depth below the temporary axilla searched, mm.
+        range_below_axilla_mm: (from, to) depth below the temporary axilla searched, mm
+            (a negative from: above it; the bust point stays medial of the armpit).
         height_fraction: (from, to) fractions of stature the search keeps
             within as well.  A maximum at the band's lower end is taken only
             where no section inside the band is a local maximum.
     """
 
     contour_angle_deg: float = param(35.0, ge=0.0, le=90.0)
-    range_below_axilla_mm: tuple[float, float] = span((20.0, 200.0), ge=0.0, le=600.0)
+    range_below_axilla_mm: tuple[float, float] = span((-100.0, 200.0), ge=-200.0, le=600.0)
     height_fraction: tuple[float, float] = span((0.64, 0.80), ge=0.0, le=1.0)
 
 
