@@ -14,7 +14,7 @@ were made: ``docs/method.md``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -219,20 +219,28 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
         f0 = extreme(best, (0.0, -1.0, 0.0))
     sag = body.curve(Plane.vertical(f0, 0.0), f0[2] - p.profile_region_mm[0], f0[2] + p.profile_region_mm[1])
     front, span, note = None, None, None
+    lowest = back[2] - p.front_max_drop_fraction * body.scan.stature
+    warn: tuple[str, ...] = ()
     if sag is not None:
         if p.front_recess == "local_max":
             front = _local_max_y(sag, f0, p)
         if front is None:
             hit = _innermost(sag, f0, p, tol)
             front, span, note = (None, None, None) if hit is None else hit
+        if front is not None and front[2] < lowest and f0[2] - lowest > p.front_window_mm[0]:
+            # below any suprasternale: the hollow of the chest, not of the neck
+            hit = _innermost(sag, f0, replace(p, front_window_mm=(p.front_window_mm[0], f0[2] - lowest)), tol)
+            front, span, note = (None, None, None) if hit is None else hit
+            warn = (f"the first front neck point lay more than {p.front_max_drop_fraction:.1%} of stature "
+                    "below the back neck point; sought again above that",)
     if front is None:
         out["front_neck"] = Landmark.at("front_neck", f0, "front point of the minimum neck girth",
-                                        ("no recess found on the sagittal profile",))
+                                        warn + ("no recess found on the sagittal profile",))
         front = f0
     else:
         how = "innermost point of the sagittal profile below the minimum neck girth"
         out["front_neck"] = Landmark.at("front_neck", front, how + (f" (most posterior: {note})" if note else ""),
-                                        height_range=span)
+                                        warn, height_range=span)
     # step 5-6: neck line and side neck points
     neck_line = None
     try:
@@ -267,9 +275,17 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
             half = body.fit_loop(fplane, fsec.points)
         else:
             half = low
-        for side, pt in zip(("left", "right"), side_points(half, y_mid, float(cen[0]))):
+        on_neck = side_points(low, y_mid, float(cen[0]))
+        for side, pt, alt, tmp in zip(("left", "right"), side_points(half, y_mid, float(cen[0])), on_neck,
+                                      (side_l0, side_r0)):
             lid = f"side_neck_{side}"
-            if pt is not None:
+            if pt is not None and abs(pt[0] - cen[0]) > half_width:
+                # the neck line ran on over the shoulder: the neck's own section
+                alt = alt if alt is not None else tmp
+                out[lid] = Landmark.at(lid, alt, "step-3 section at half the depth (the neck line runs over the "
+                                       "shoulder)", (f"the neck line's side point lay {abs(pt[0] - cen[0]):.0f} mm "
+                                                     f"from the neck centre, beyond the neck's {half_width:.0f} mm",))
+            elif pt is not None:
                 out[lid] = Landmark.at(lid, pt, "neck line at half the depth between front and back neck points")
             else:
                 out[lid] = Landmark.missing(lid, "the neck line does not reach mid depth on this side")

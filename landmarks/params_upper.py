@@ -28,6 +28,8 @@ class NeckParams(Params, group="neck", relations=(("tilt_step_deg", "<=", "tilt_
             "tilted", the minimum neck circumference (the study's blue line),
             or "horizontal", the minimum horizontal section.
         deviation_search_mm: how far below the minimum section that section is sought, mm.
+        front_max_drop_fraction: a front neck point lower than this fraction of
+            stature below the back neck point is sought again above that height.
         front_window_mm: (from, to) depth below the front point of the minimum
             neck girth of the sagittal profile window holding the front neck point, mm.
         min_recess_mm: a hollow shallower than this is no front neck point, mm.
@@ -71,6 +73,7 @@ class NeckParams(Params, group="neck", relations=(("tilt_step_deg", "<=", "tilt_
     deviation_reference: str = param("tilted", choices=("tilted", "horizontal"))
     deviation_search_mm: float = param(120.0, ge=0.0, le=500.0)
     front_window_mm: tuple[float, float] = span((10.0, 150.0), ge=0.0, le=1000.0)
+    front_max_drop_fraction: float = param(0.075, gt=0.0, le=0.3)
     min_recess_mm: float = param(1.0, ge=0.0, le=50.0)
     front_max_rise_mm: float = param(20.0, ge=0.0, le=1000.0)
     front_posterior_recess_mm: float = param(5.0, ge=0.0, le=100.0)
