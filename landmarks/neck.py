@@ -279,8 +279,9 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
         for side, pt, alt, tmp in zip(("left", "right"), side_points(half, y_mid, float(cen[0])), on_neck,
                                       (side_l0, side_r0)):
             lid = f"side_neck_{side}"
-            if pt is not None and abs(pt[0] - cen[0]) > half_width:
-                # the neck line ran on over the shoulder: the neck's own section
+            if pt is not None and deviation is None and abs(pt[0] - cen[0]) > half_width:
+                # the neck line ran on over the shoulder: the neck's own section (at the
+                # method's own deviation; a profile's parameter rule was calibrated without it)
                 alt = alt if alt is not None else tmp
                 out[lid] = Landmark.at(lid, alt, "step-3 section at half the depth (the neck line runs over the "
                                        "shoulder)", (f"the neck line's side point lay {abs(pt[0] - cen[0]):.0f} mm "
