@@ -39,6 +39,7 @@ class FrameParams(Params):
             spread tells the feet (wide: two feet) from the head top (a small cap).
         end_spread_ratio: the feet end's spread must exceed the other end's by
             this factor to decide the up direction; else the area centroid decides.
+        width_bands: height bands over which the median width is taken.
         leg_bands: fractions of stature where two separate legs are looked for.
         leg_gap_mm: width of the empty strip between the legs that proves two legs, mm.
         leg_slab: half-thickness of the slab searched, as a fraction of stature.
@@ -54,6 +55,7 @@ class FrameParams(Params):
     min_aspect: float = param(1.5, gt=0.0, le=20.0)
     end_band: float = param(0.04, gt=0.0, le=0.2)
     end_spread_ratio: float = param(1.5, ge=1.0, le=10.0)
+    width_bands: int = param(20, ge=3, le=200)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
     leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
     leg_slab: float = param(0.02, gt=0.0, le=0.5)
@@ -307,7 +309,7 @@ def detect_frame(
     return frame
 
 
-def _typical_width(vertices: np.ndarray, bands: int = 20) -> float:
+def _typical_width(vertices: np.ndarray, bands: int) -> float:
     """Median over ``bands`` height bands of the largest horizontal extent, mm."""
     z = vertices[:, 2]
     edges = np.linspace(z.min(), z.max(), bands + 1)
@@ -334,7 +336,7 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
             f"not a standing person: stature {stature:.0f} mm is outside {lo:.0f}-{hi:.0f} mm"
         )
     width = float(np.ptp(vertices[:, :2], axis=0).max())
-    typical = _typical_width(vertices)
+    typical = _typical_width(vertices, params.width_bands)
     if stature < params.min_aspect * typical:
         raise NotAPersonError(
             f"not a standing person: {stature:.0f} mm tall but {typical:.0f} mm wide"
