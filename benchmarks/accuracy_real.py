@@ -37,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
-TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
+from scanblock.reference_frame import SCAN_FILES as SCAN_SUFFIXES
+from scanblock.validation import DEFAULT_TOLERANCE_MM as TOLERANCE_MM  # ISO 20685-1, heights
+
 GROSS_MM = 40.0
-SCAN_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".xyz", ".pts")
 
 _REF = None  # the reference, loaded once per worker
 

@@ -27,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-SCAN_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".xyz", ".pts")
+from scanblock.reference_frame import SCAN_FILES as SCAN_SUFFIXES
+
 GROSS_MM = 40.0
 SHORT = {"back_neck": "BN", "front_neck": "FN", "side_neck_left": "SNL", "side_neck_right": "SNR",
          "shoulder_left": "SHL", "shoulder_right": "SHR", "axilla_left": "AXL", "axilla_right": "AXR",

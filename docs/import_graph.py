@@ -40,7 +40,6 @@ def graph(root: Path):
         tree = ast.parse(path.read_text())
         is_pkg = path.name == "__init__.py"
         base = mod if is_pkg else mod.rpartition(".")[0]
-        top_level = set(id(n) for n in tree.body)
         for node in ast.walk(tree):
             targets = []
             if isinstance(node, ast.Import):

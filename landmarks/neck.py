@@ -275,17 +275,18 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
             half = body.fit_loop(fplane, fsec.points)
         else:
             half = low
-        on_neck = side_points(low, y_mid, float(cen[0]))
-        for side, pt, alt, tmp in zip(("left", "right"), side_points(half, y_mid, float(cen[0])), on_neck,
-                                      (side_l0, side_r0)):
+        on_neck = None
+        for i, (side, pt) in enumerate(zip(("left", "right"), side_points(half, y_mid, float(cen[0])))):
             lid = f"side_neck_{side}"
-            if pt is not None and deviation is None and abs(pt[0] - cen[0]) > half_width:
+            off = abs(pt[0] - cen[0]) if pt is not None else 0.0
+            if deviation is None and off > half_width:
                 # the neck line ran on over the shoulder: the neck's own section (at the
                 # method's own deviation; a profile's parameter rule was calibrated without it)
-                alt = alt if alt is not None else tmp
+                on_neck = on_neck or side_points(low, y_mid, float(cen[0]))
+                alt = on_neck[i] if on_neck[i] is not None else (side_l0, side_r0)[i]
                 out[lid] = Landmark.at(lid, alt, "step-3 section at half the depth (the neck line runs over the "
-                                       "shoulder)", (f"the neck line's side point lay {abs(pt[0] - cen[0]):.0f} mm "
-                                                     f"from the neck centre, beyond the neck's {half_width:.0f} mm",))
+                                       "shoulder)", (f"the neck line's side point lay {off:.0f} mm from the neck "
+                                                     f"centre, beyond the neck's {half_width:.0f} mm",))
             elif pt is not None:
                 out[lid] = Landmark.at(lid, pt, "neck line at half the depth between front and back neck points")
             else:

@@ -116,8 +116,9 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams,
     else:
         _, minima = prof.extremes_along([1.0, 0.0])
         zm = prof(minima)[:, 1] if len(minima) else np.zeros(0)
-        if ((zm >= window[0]) & (zm <= window[1])).any():
-            minima = minima[(zm >= window[0]) & (zm <= window[1])]
+        in_window = (zm >= window[0]) & (zm <= window[1])
+        if in_window.any():
+            minima = minima[in_window]
         if len(minima):
             pts = prof(minima)
             y_b, z_b = pts[int(np.argmin(pts[:, 0]))]

@@ -81,7 +81,6 @@ _CAESAR_NUMBER = re.compile(r"(?<![A-Za-z0-9])csr(\d{1,5})([A-Za-z]?)(?![0-9])",
 _SCAN_EXT = re.compile(r"\.(obj|ply|stl|off|glb|gltf|xyz|pts|txt|csv|lnd|json|wrl)$", re.IGNORECASE)
 
 #: Formats :func:`read_reference` reads.
-FORMATS = ("sizestream", "caesar_lnd")
 
 
 def _file_name(name: str | os.PathLike) -> str:

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from surfacing import ParameterError, ScanNotFoundError
+from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError
+from surfacing.frame import apply_linear, face_cross
 
 from .reference import HEIGHT_MEASUREMENTS, ReferenceLandmarks
 
@@ -31,21 +32,34 @@ def _matrix(frame) -> np.ndarray:
 
 
 def _apply(m: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    return pts @ m[:3, :3].T + m[:3, 3]
+    return apply_linear(pts, m[:3, :3]) + m[:3, 3]
 
 
 #: Residual (median distance of the .lnd points from the scan's surface after
 #: the fit, mm) above which the points are taken not to belong to the scan.
 MAX_ALIGN_RESIDUAL_MM = 10.0
+#: Surface samples the .lnd points are fitted to.
+ALIGN_SAMPLES = 200_000
+#: A left-right pair of .lnd points this far apart (mm, horizontally) gives the heading.
+ALIGN_PAIR_MIN_MM = 50.0
+#: Headings tried about the pairs' heading (deg), or every this many degrees without pairs.
+ALIGN_SEEDS_DEG = (-20.0, -10.0, 0.0, 10.0, 20.0)
+ALIGN_SEED_STEP_DEG = 30
+#: Height of the lowest foot landmark above the floor at the start of the fit, mm.
+ALIGN_FEET_MM = 15.0
+#: Points kept in each fit step: within this many median distances, and at least this far (mm).
+ALIGN_TRIM_MEDIANS, ALIGN_TRIM_MIN_MM = 3.0, 10.0
+#: The fit stops when a step moves the points less than this, mm.
+ALIGN_TOL_MM = 1e-3
 
 
-def _surface_samples(vertices: np.ndarray, faces: np.ndarray | None, n: int = 200_000) -> np.ndarray:
+def _surface_samples(vertices: np.ndarray, faces: np.ndarray | None, n: int = ALIGN_SAMPLES) -> np.ndarray:
     """Points spread over the surface by area (the vertices of a point cloud)."""
     if faces is None or len(faces) == 0:
         return np.asarray(vertices, dtype=float)
     v = np.asarray(vertices, dtype=float)
     a, b, c = v[faces[:, 0]], v[faces[:, 1]], v[faces[:, 2]]
-    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    area = 0.5 * np.linalg.norm(face_cross(v, faces), axis=1)
     if area.sum() <= 0:
         return v
     rng = np.random.default_rng(0)
@@ -103,14 +117,14 @@ def align_caesar(points: dict[str, np.ndarray], scan, iterations: int = 60) -> t
     for n in names:
         if n.startswith("Lt. ") and "Rt. " + n[4:] in points:
             d = points[n] - points["Rt. " + n[4:]]
-            if np.hypot(d[0], d[1]) > 50.0:
+            if np.hypot(d[0], d[1]) > ALIGN_PAIR_MIN_MM:
                 left.append(d[:2] / np.hypot(d[0], d[1]))
     if left:
         m = np.mean(left, axis=0)
         base = -math.atan2(m[1], m[0])
-        seeds = [base + math.radians(a) for a in (-20, -10, 0, 10, 20)]
+        seeds = [base + math.radians(a) for a in ALIGN_SEEDS_DEG]
     else:
-        seeds = [math.radians(a) for a in range(0, 360, 30)]
+        seeds = [math.radians(a) for a in range(0, 360, ALIGN_SEED_STEP_DEG)]
     feet = [i for i, n in enumerate(names) if re.search(r"malleolus|digit|metatarsal|calcaneous|sphyrion", n, re.I)]
     best: tuple[float, np.ndarray] | None = None
     for yaw in seeds:
@@ -118,17 +132,17 @@ def align_caesar(points: dict[str, np.ndarray], scan, iterations: int = 60) -> t
         q = p @ r.T
         t = np.zeros(3)
         t[:2] = np.median(target[:, :2], axis=0) - np.median(q[:, :2], axis=0)
-        t[2] = (15.0 - q[feet, 2].min()) if feet else float(np.median(target[:, 2]) - np.median(q[:, 2]))
+        t[2] = (ALIGN_FEET_MM - q[feet, 2].min()) if feet else float(np.median(target[:, 2]) - np.median(q[:, 2]))
         r_tot, t_tot = r, t
         for _ in range(iterations):
             y = p @ r_tot.T + t_tot
             d, i = tree.query(y)
-            keep = d <= max(3.0 * float(np.median(d)), 10.0)
+            keep = d <= max(ALIGN_TRIM_MEDIANS * float(np.median(d)), ALIGN_TRIM_MIN_MM)
             if keep.sum() < 4:
                 break
             dr, dt = _kabsch(y[keep], target[i[keep]])
             r_tot, t_tot = dr @ r_tot, dr @ t_tot + dt
-            if np.linalg.norm(dt) < 1e-3 and abs(np.trace(dr) - 3.0) < 1e-9:
+            if np.linalg.norm(dt) < ALIGN_TOL_MM and abs(np.trace(dr) - 3.0) < 1e-9:
                 break
         d, _ = tree.query(p @ r_tot.T + t_tot)
         med = float(np.median(d))
@@ -248,7 +262,7 @@ def json_canonical_points(ref: ReferenceLandmarks, key: str, path: str | os.Path
 
 
 #: Files taken as scans by :func:`source_points` (anything else: a landmark JSON).
-SCAN_FILES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".xyz", ".pts")
+SCAN_FILES = tuple("." + f for f in MESH_FORMATS + ("xyz", "pts"))
 
 
 def source_points(ref: ReferenceLandmarks, sources: list[str | os.PathLike],

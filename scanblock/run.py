@@ -16,7 +16,6 @@ from surfacing import ParameterError, prepare_scan
 
 from .files import write_block_files, write_cad_files, write_measurement_files, BLOCK_FORMATS
 from .options import check_seam_allowance, check_weight, measurement_values, method_setup
-from .output import write_json, write_text
 from .report import write_report
 from .sections import sections_of, write_sections
 
@@ -117,9 +116,7 @@ def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: floa
     res, ms = run_measure(scan, **scan_kwargs)
     block, warnings = draft_or_warn(ms, subject)
     files = write_sections(sections_of(res), d, picture=picture)
-    write_json(d / "landmarks.json", res.to_dict())
-    write_text(d / "landmarks.csv", res.to_csv())
-    files += [d / "landmarks.json", d / "landmarks.csv"]
+    files += write_cad_files(res, d, ["json", "csv"])
     files += write_measurement_files(ms, d, subject)
     if block is not None:
         files += write_block_files(block, d, list(BLOCK_FORMATS), seam_allowance_mm)

@@ -20,15 +20,15 @@ from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calib
 from landmarks.params import NeckParams
 from landmarks.results import LANDMARK_IDS
 from landmarks import find_landmarks
-from surfacing import MESH_FORMATS, ParameterError, ScanNotFoundError, prepare_scan
+from surfacing import ParameterError, ScanNotFoundError, prepare_scan
 
 from .output import write_text
 from .reference import detect_format, read_reference, subject_id
-from .reference_frame import canonical_points, height_row, json_canonical_points, landmark_json_names, read_landmark_json
+from .reference_frame import SCAN_FILES, canonical_points, height_row, json_canonical_points, landmark_json_names, read_landmark_json
 from .validation import UNIT_MM, read_table
 
 #: Files taken as scans (CSV and TXT point clouds are not: a CSV is more likely a table).
-SCAN_SUFFIXES = tuple("." + f for f in MESH_FORMATS + ("xyz", "pts"))
+SCAN_SUFFIXES = SCAN_FILES
 
 
 def landmark_files(inputs: list[str | os.PathLike]) -> list[Path]:

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from surfacing import ParameterError, ScanNotFoundError
+from surfacing import UNIT_SCALE, ParameterError, ScanNotFoundError
 
 from landmarks.measurements import CATALOGUE, ISO_TOLERANCE_MM
 
@@ -43,7 +43,7 @@ from .reference_frame import height_row, source_points
 DEFAULT_TOLERANCE_MM = ISO_TOLERANCE_MM["height"]
 
 #: mm per unit of the CSV values.
-UNIT_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+UNIT_MM = UNIT_SCALE
 
 
 @dataclass(frozen=True)
