@@ -283,8 +283,10 @@ def horizontal_sections(scan: Scan, z_from: float, z_to: float,
     """Horizontal sections every ``params.spacing_mm`` from ``z_from`` to ``z_to``.
 
     The torso loop is the one around the body axis at ``torso_reference``
-    of stature (or the plane nearest it), tracked plane to plane by the
-    nearest centroid; other loops are arms above the crotch, legs below.
+    of stature (or the plane nearest it), tracked plane to plane: the largest
+    loop around the previous torso loop's centroid (the skin, not a cavity
+    inside it), else the loop of the nearest centroid; other loops are arms
+    above the crotch, legs below.
 
     Returns:
         One Section per height, ascending.
@@ -300,7 +302,7 @@ def horizontal_sections(scan: Scan, z_from: float, z_to: float,
         ref = min(nonempty, key=lambda i: abs(i - ref))
         axis = np.zeros(2)
         first = [lp for lp in labelled[ref] if lp.contains(axis)]
-        start = first[0] if first else max(labelled[ref], key=lambda lp: lp.area)
+        start = max(first, key=lambda lp: lp.area) if first else max(labelled[ref], key=lambda lp: lp.area)
         torso_of: dict[int, Loop] = {ref: start}
         for rng in (range(ref + 1, len(z)), range(ref - 1, -1, -1)):
             prev = start
@@ -308,8 +310,10 @@ def horizontal_sections(scan: Scan, z_from: float, z_to: float,
                 if not labelled[i]:
                     continue
                 inside = [lp for lp in labelled[i] if lp.contains(prev.centroid)]
-                pool = inside or labelled[i]
-                best = min(pool, key=lambda lp: np.linalg.norm(lp.centroid - prev.centroid) - 1e-6 * lp.area)
+                if inside:  # the outermost: the skin, not a cavity inside it
+                    best = max(inside, key=lambda lp: lp.area)
+                else:
+                    best = min(labelled[i], key=lambda lp: np.linalg.norm(lp.centroid - prev.centroid) - 1e-6 * lp.area)
                 torso_of[i] = best
                 prev = best
         for i, lps in enumerate(labelled):
@@ -331,8 +335,9 @@ def plane_section(scan: Scan, plane: Plane, params: SectionParams = SectionParam
     shift = plane.to_local(pl0.to_world(np.zeros((1, 2))))[0]
     loops = [Loop(lp.points + shift, lp.bridged, lp.gap_mm) for lp in loops]
     if loops:
+        # the outermost loop around the origin: the skin, not a cavity inside it (a mouth, a scanner's inner sheet)
         inside = [lp for lp in loops if lp.contains((0.0, 0.0))]
-        t = inside[0] if inside else min(loops, key=lambda lp: np.linalg.norm(lp.centroid))
+        t = max(inside, key=lambda lp: lp.area) if inside else min(loops, key=lambda lp: np.linalg.norm(lp.centroid))
         loops = [Loop(lp.points, lp.bridged, lp.gap_mm, "torso" if lp is t else "other") for lp in loops]
     return Section(plane, tuple(loops))
 

@@ -38,3 +38,37 @@ def test_hole_is_bridged_and_flagged():
     curve = ClosedCurve.fit(holed.points)
     assert curve.length < ellipse_perimeter(160.0, 120.0)
     assert curve.length > 0.9 * ellipse_perimeter(160.0, 120.0)
+
+
+def _tube_scan(with_cavity: bool):
+    """A 'neck' tube of radius 60 mm (z 0-300) centred at y = 25 mm, and inside
+    it, around the body axis, a closed tube of radius 15 mm (a mouth cavity)
+    when asked."""
+    from surfacing import Frame, Scan
+    from surfacing.cleaning import CleaningReport
+
+    outer = trimesh.creation.cylinder(radius=60, height=300, sections=128)
+    outer.apply_translation([0.0, 25.0, 0.0])  # the cavity lies in front of the neck's centre
+    parts = [outer]
+    if with_cavity:
+        inner = trimesh.creation.cylinder(radius=15, height=200, sections=64)
+        inner.invert()  # faces the outer skin, as a cavity's wall does
+        parts.insert(0, inner)
+    m = trimesh.util.concatenate(parts)
+    m.apply_translation([0.0, 0.0, 150.0])
+    ident = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    return Scan(np.asarray(m.vertices), np.asarray(m.faces), Frame("mm", "+z", (0.0, -1.0, 0.0), ident, 1.0,
+                                                                     (0.0, 0.0, 0.0)), CleaningReport())
+
+
+@pytest.mark.parametrize("cavity", [False, True])
+def test_the_torso_loop_is_the_skin_not_a_cavity_inside_it(cavity):
+    from surfacing import Plane
+    from surfacing.sections import horizontal_sections, plane_section
+
+    scan = _tube_scan(cavity)
+    sec = plane_section(scan, Plane.horizontal(150.0))
+    assert len(sec.loops) == (2 if cavity else 1)
+    assert sec.torso.area == pytest.approx(np.pi * 60.0**2, rel=0.01)
+    for s in horizontal_sections(scan, 100.0, 200.0):
+        assert s.torso.area == pytest.approx(np.pi * 60.0**2, rel=0.01)
