@@ -2,8 +2,8 @@
 
 The study's armscye steps on one side of the body: the temporary axilla (the
 highest stack section holding the arm as a loop of its own, the point halfway
-across the arm-torso gap); the shoulder point from the highest points of three
-sagittal sections lateral of it; the armscye curve, the section by the plane
+across the arm-torso gap); the shoulder point from the highest points of
+sagittal sections of the shoulder (``shoulder.py``); the armscye curve, the section by the plane
 through the temporary axilla and the shoulder point holding the front-back
 direction; the axilla, its lowest point under the arm; the front and back
 axilla folds on transverse lines across it upward from the axilla; and the
@@ -19,9 +19,10 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
-from .body import Body, extreme, points_at
+from .body import Body, points_at
 from .params import ArmscyeParams
 from .results import Landmark
+from .shoulder import offsets_shoulder, ridge_shoulder
 
 _IDS = ("shoulder", "axilla", "front_axilla_fold", "back_axilla_fold", "front_mid_axilla", "back_mid_axilla")
 
@@ -55,8 +56,16 @@ def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | No
 
 def _arm_loop(sec, side: str, p: ArmscyeParams):
     """The arm's own loop in a stack section: the largest loop labelled as
-    that arm (smaller than ``min_arm_area_mm2``: fingers, noise), or None."""
-    arms = [lp for lp in sec.loops if lp.label == f"arm_{side}" and lp.area > p.min_arm_area_mm2]
+    that arm whose centre lies beyond the torso loop's side (smaller than
+    ``min_arm_area_mm2``: fingers, noise; a centre over the torso: a chin
+    hanging over the throat, a breast, hair), or None."""
+    torso = sec.torso
+    if torso is None:
+        return None
+    sgn = 1.0 if side == "left" else -1.0
+    edge = np.max(sgn * torso.points[:, 0])  # horizontal plane: local (u, v) = world (x, y)
+    arms = [lp for lp in sec.loops if lp.label == f"arm_{side}" and lp.area > p.min_arm_area_mm2
+            and sgn * lp.centroid[0] > edge]
     return max(arms, key=lambda lp: lp.area) if arms else None
 
 
@@ -71,6 +80,12 @@ def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray]
     # closest pair of points between the arm and the torso loops
     d, j = cKDTree(torso.points).query(arm.points)
     k = int(np.argmin(d))
+    # an arm meets the torso at its side: hair hanging down the back, or an
+    # arm held behind it, comes closest to the back
+    sgn = 1.0 if side == "left" else -1.0
+    centre, edge = sgn * torso.centroid[0], np.max(sgn * torso.points[:, 0])
+    if sgn * torso.points[j[k], 0] < centre + p.arm_gap_min_lateral_fraction * (edge - centre):
+        return None
     return float(d[k]), 0.5 * (arm.points[k] + torso.points[j[k]])
 
 
@@ -182,35 +197,6 @@ def shoulder_shift(abduction: float | None, p: ArmscyeParams) -> float:
     return p.shoulder_adduction_shift_mm_per_deg * (p.shoulder_reference_abduction_deg - a) + 0.0  # no -0.0
 
 
-def _shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams,
-              shift: float = 0.0) -> np.ndarray | None:
-    """The shoulder point from the sagittal sections ``shoulder_offsets_mm``
-    (plus ``shift``) lateral of the temporary axilla."""
-    tops = []
-    curves = []
-    for off in p.shoulder_offsets_mm:
-        x = ax[0] + sgn * (off + shift)
-        plane = Plane.vertical((x, ax[1], ax[2] + p.shoulder_plane_rise_mm), 0.0)
-        sec = body.section(plane, ax[2] - p.shoulder_region_below_mm, body.scan.stature)
-        cands = [lp for lp in sec.loops if abs(lp.centroid[0] - ax[1]) < p.shoulder_reach_mm]
-        if not cands:
-            continue
-        lp = max(cands, key=lambda lp: lp.points[:, 1].max())
-        c = body.fit_loop(plane, lp.points, "shoulder")
-        tops.append(extreme(c, (0.0, 0.0, 1.0)))
-        curves.append(c)
-    if not tops:
-        return None
-    avg = np.mean(tops, axis=0)
-    mid = curves[len(curves) // 2]
-    # back onto the surface: the middle section's top side at the averaged y
-    us = points_at(mid, 1, float(avg[1]))
-    if len(us):
-        pts = mid.points3d(us)
-        return pts[np.argmax(pts[:, 2])]
-    return avg
-
-
 def _lowest_near(arm: SectionCurve, ax0: np.ndarray, sgn: float, medial_mm: float,
                  below_mm: float) -> np.ndarray | None:
     """The bottom of the armscye's U under the arm: the lowest local minimum of
@@ -307,8 +293,15 @@ def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
     return None if front is None or back is None else (front, back)
 
 
-def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
-    """Find the shoulder, axilla, fold and mid-axilla points of one side."""
+def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None = None) -> ArmscyeResult:
+    """Find the shoulder, axilla, fold and mid-axilla points of one side.
+
+    Args:
+        body: the scan's sections.
+        side: "left" or "right".
+        p: the method's parameters.
+        z_limit: the neck's base height (mm): the shoulder lies below it (None: the stature).
+    """
     sgn = 1.0 if side == "left" else -1.0
     ax0 = temporary_axilla(body, side, p)
     note: tuple[str, ...] = ()
@@ -320,12 +313,21 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     if not note and _hole_above(body, ax0, p):
         note = ("the armpit lies in a scanner hole (torso sections at the temporary axilla's height bridge one "
                 "on this side): the temporary axilla, and the axilla and shoulder found from it, may be off",)
-    angle = arm_abduction(body, ax0, side, p)
     gap = arm_gap(body, ax0, side, p)
-    shift = shoulder_shift(angle, p)
-    sh_note = note if angle is not None else note + (
-        "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",)
-    sh = _shoulder(body, ax0, sgn, p, shift)
+    angle = shift = None
+    if p.shoulder_mode == "ridge":
+        found = ridge_shoulder(body, ax0, sgn, p, body.scan.stature if z_limit is None else z_limit)
+        sh = None if found is None else found.position
+        how, sh_note = ("", note) if found is None else (found.method, note + found.notes)
+    else:
+        angle = arm_abduction(body, ax0, side, p)
+        shift = shoulder_shift(angle, p)
+        sh = offsets_shoulder(body, ax0, sgn, p, shift)
+        how = "mean of the highest points of three shoulder sections"
+        if angle is not None:
+            how += f" (arm at {angle:.0f} deg from vertical: sections moved {shift:+.1f} mm outward)"
+        sh_note = note if angle is not None else note + (
+            "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",)
     if sh is None:
         return _missing(side, "no shoulder sections found", gap)
     d = sh - ax0
@@ -333,9 +335,6 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams) -> ArmscyeResult:
     n = n / np.linalg.norm(n) * (1.0 if n[0] * sgn > 0 else -1.0)
     plane = Plane.make(0.5 * (ax0 + sh), n, (0.0, 1.0, 0.0))
     arm = body.curve(plane, ax0[2] - p.armscye_below_mm, sh[2] + p.armscye_above_mm)
-    how = "mean of the highest points of three shoulder sections"
-    if angle is not None:
-        how += f" (arm at {angle:.0f} deg from vertical: sections moved {shift:+.1f} mm outward)"
     out = {f"shoulder_{side}": Landmark.at(f"shoulder_{side}", sh, how, sh_note)}
     if arm is None:
         for k in _IDS[1:]:

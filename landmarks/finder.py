@@ -114,8 +114,9 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     ax_z = []
     ax_x: dict[str, float | None] = {"left": None, "right": None}
     gaps: list[float] = []
+    neck_base = [lm[k].position[2] for k in ("side_neck_left", "side_neck_right", "back_neck") if lm[k].found]
     for side in ("left", "right"):
-        r = find_armscye(body, side, params.armscye)
+        r = find_armscye(body, side, params.armscye, min(neck_base) if neck_base else None)
         lm.update(r.landmarks)
         if r.armscye is not None:
             curves[f"armscye_{side}"] = r.armscye

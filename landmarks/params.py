@@ -53,6 +53,11 @@ class WaistParams(Params, group="waist"):
         min_sections: fewer waist sections crossing the mid-sagittal plane
             than this and the waist is missing (the back centre profile is a
             cubic B-spline).
+        profile_outlier_mm: a section whose back centre point lies further
+            than this in depth from the running median of its neighbours
+            (``profile_median_sections`` of them) is left out of the profile
+            (a bridge across a scanner hole), mm.
+        profile_median_sections: the running median's width, sections.
     """
 
     range_margin_mm: float = param(40.0, ge=0.0, le=300.0)
@@ -62,6 +67,8 @@ class WaistParams(Params, group="waist"):
     recess: str = param("back_plane", choices=("back_plane", "minimum"))
     back_plane_min_cos: float = param(0.5, ge=0.0, lt=1.0)
     min_sections: int = param(8, ge=4, le=200)
+    profile_outlier_mm: float = param(20.0, gt=0.0, le=1000.0)
+    profile_median_sections: int = param(31, ge=3, le=201)
 
 
 @dataclass(frozen=True)

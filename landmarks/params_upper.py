@@ -102,9 +102,22 @@ class ArmscyeParams(Params, group="armscye", relations=(
     Attributes:
         search_range: (from, to) fractions of stature searched for the
             temporary axilla (the highest section holding the arm as a loop of its own).
+        shoulder_mode: "ridge": the shoulder point is where the ridge line of
+            sagittal sections across the shoulder bends most into the arm;
+            "offsets": the mean of the highest points of the sections at
+            ``shoulder_offsets_mm`` (the study's).
         shoulder_offsets_mm: lateral offsets from the temporary axilla of the
             sagittal sections whose highest points are averaged into the
-            shoulder point, mm (study: 3 closed curves of the shoulder area).
+            shoulder point, mm (study: 3 closed curves of the shoulder area; "offsets" mode).
+        shoulder_ridge_range_mm: (from, to) lateral offsets from the temporary
+            axilla of the sagittal sections whose highest points form the
+            shoulder's ridge line, mm ("ridge" mode).
+        shoulder_ridge_step_mm: spacing of those sections, mm.
+        shoulder_ridge_smoothing: weight of the roughness penalty of the
+            smoothing spline through the ridge line (scipy's
+            ``make_smoothing_spline`` ``lam``, heights and offsets in mm).
+        shoulder_ridge_min_points: fewer ridge points below the neck's base
+            than this find no shoulder point.
         fold_step_mm: spacing of the transverse lines across the armscye curve
             from the axilla upward, mm.
         fold_threshold_mm: the axilla folds are where a line grows by less
@@ -134,6 +147,9 @@ class ArmscyeParams(Params, group="armscye", relations=(
             far medial of the temporary axilla, mm...
         axilla_below_temporary_mm: ...and at most this far below it, mm.
         min_arm_area_mm2: smaller arm loops (fingers, noise) are ignored, mm^2.
+        arm_gap_min_lateral_fraction: an arm loop counts only where the torso
+            point nearest to it lies at least this fraction of the torso's
+            half width out from its centre (on its side, not its back).
         shoulder_region_below_mm: the shoulder sections are cut from the scan
             above this depth below the temporary axilla, mm...
         shoulder_reach_mm: ...and their loop is one whose centre lies within
@@ -166,7 +182,12 @@ class ArmscyeParams(Params, group="armscye", relations=(
     """
 
     search_range: tuple[float, float] = span((0.62, 0.85), ge=0.0, le=1.0)
+    shoulder_mode: str = param("ridge", choices=("ridge", "offsets"))
     shoulder_offsets_mm: tuple[float, ...] = param((30.0, 40.0, 50.0), ge=0.0, le=300.0, min_length=1)
+    shoulder_ridge_range_mm: tuple[float, float] = span((-80.0, 140.0), ge=-300.0, le=400.0)
+    shoulder_ridge_step_mm: float = param(4.0, ge=0.5, le=50.0)
+    shoulder_ridge_smoothing: float = param(2000.0, gt=0.0, le=1e7)
+    shoulder_ridge_min_points: int = param(10, ge=5, le=1000)
     fold_step_mm: float = param(2.0, ge=0.1, le=20.0)
     fold_threshold_mm: float = param(0.8, gt=0.0, le=20.0)
     fold_min_rise_mm: float = param(10.0, ge=0.0, le=200.0)
@@ -182,6 +203,7 @@ class ArmscyeParams(Params, group="armscye", relations=(
     axilla_medial_mm: float = param(8.0, ge=0.0, le=200.0)
     axilla_below_temporary_mm: float = param(6.0, ge=0.0, le=100.0)
     min_arm_area_mm2: float = param(500.0, ge=0.0, le=1e5)
+    arm_gap_min_lateral_fraction: float = param(0.5, ge=0.0, le=1.0)
     shoulder_region_below_mm: float = param(200.0, ge=0.0, le=1000.0)
     shoulder_reach_mm: float = param(150.0, gt=0.0, le=1000.0)
     fallback_axilla_fraction: float = param(0.75, gt=0.0, lt=1.0)

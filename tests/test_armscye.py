@@ -224,7 +224,7 @@ def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path, landmark_res
     import trimesh
 
     from landmarks import find_landmarks
-    from surfacing import prepare_scan
+    from surfacing import ReconstructParams, ScanParams, prepare_scan
 
     ref = json.loads((average_path.parent / "reference_landmarks.json").read_text())
     ax = np.array(ref["samples"][average_path.name]["landmarks"]["axilla_left"]["position_mm"])
@@ -236,6 +236,10 @@ def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path, landmark_res
     holed.export(path)
     r = find_landmarks(prepare_scan(path))
     assert any("scanner hole" in w for w in r.landmarks["axilla_left"].warnings)
+    # meshed again from its vertices on request (ReconstructParams.meshes), the hole is closed over
+    remade = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes="defective")))
+    assert any("25 open and 0 non-manifold edges meshed again" in n for n in remade.report.notes)
+    assert not find_landmarks(remade).landmarks["axilla_left"].warnings
     assert not any("scanner hole" in w for w in r.landmarks["axilla_right"].warnings)
     # a hole of the same size on the back at armpit height is no armpit hole
     back = ax + np.array([-80.0, 90.0, 0.0])
@@ -276,14 +280,15 @@ class _Arms:
         th = np.linspace(0, 2 * np.pi, 120, endpoint=False)
         t = np.tan(np.radians(angle_deg))
         self.stack = []
+        torso = Loop(np.column_stack([(ARM_AXILLA[0] - 5.0) * np.cos(th), 20 + 120 * np.sin(th)]), label="torso")
         for z in self.heights:
-            loops = []
+            loops = [torso]
             if z < z_top:
                 for side, sgn in (("left", 1.0), ("right", -1.0)):
                     cx = sgn * (ARM_AXILLA[0] + 45.0 + t * (ARM_AXILLA[2] - z))
                     loops.append(Loop(np.column_stack([cx + 45 * np.cos(th), 20 + 45 * np.sin(th)]),
                                       label=f"arm_{side}"))
-            self.stack.append(type("S", (), {"loops": loops})())
+            self.stack.append(type("S", (), {"loops": loops, "torso": torso})())
 
 
 @pytest.mark.parametrize("angle", [0.0, 10.0, 25.0, 40.0])
@@ -331,10 +336,11 @@ def test_the_shift_brings_the_shoulder_to_the_reference(sample_paths, sample_sca
     ref = json.loads((Path(__file__).parent.parent / "examples" / "data" / "reference_landmarks.json").read_text())
     path = next(q for q in sample_paths if q.stem == "female_high_bmi")
     scan = sample_scans[path.stem]
-    base = landmark_results[path.stem]
+    offsets = {"armscye.shoulder_mode": "offsets"}
+    base = sample_landmarks(path.stem, LandmarkParams().with_overrides(offsets))
     p = base.params.armscye
-    fixed = sample_landmarks(path.stem,
-                             LandmarkParams().with_overrides({"armscye.shoulder_adduction_shift_mm_per_deg": 0.0}))
+    fixed = sample_landmarks(path.stem, LandmarkParams().with_overrides(
+        {**offsets, "armscye.shoulder_adduction_shift_mm_per_deg": 0.0}))
     for side, sgn in (("left", 1.0), ("right", -1.0)):
         ax = temporary_axilla(base.body, side, p)
         angle = arm_abduction(base.body, ax, side, p)
