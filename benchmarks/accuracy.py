@@ -31,7 +31,7 @@ import numpy as np
 from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks
 from scanblock.validation import compare
 from scanblock.options import method_setup
-from surfacing import ScanError, prepare_scan
+from surfacing import ReconstructParams, ScanError, ScanParams, prepare_scan
 
 TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
 FACTORS = ("bmi", "neck", "shoulder", "upper_body", "arms", "input")
@@ -51,7 +51,8 @@ def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
     return z
 
 
-def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(), sweep: bool = False) -> list[dict]:
+def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(), sweep: bool = False,
+        meshes: str = "crossing") -> list[dict]:
     """Landmarks of every body against its truth (with ``sweep``, also the back
     and side neck heights for each girth deviation that calibration may choose)."""
     from landmarks.calibrate import scan_variants
@@ -63,7 +64,7 @@ def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(
         path = bodies_dir / b["file"]
         t0 = time.perf_counter()
         try:
-            scan = prepare_scan(path)
+            scan = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes=meshes)))
             res = find_landmarks(scan, params, profile=profile)
         except ScanError as exc:
             rows.append({"name": b["name"], "error": str(exc), "groups": b.get("groups", {})})
@@ -190,17 +191,21 @@ def main() -> None:
     ap.add_argument("--config", help="TOML file of method parameters (as `scanblock landmarks --config`)")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
                     help="override one method parameter (as `scanblock landmarks --set`)")
+    ap.add_argument("--meshes", default="crossing", choices=("crossing", "never", "always"),
+                    help="which scanner meshes are meshed again from their vertices "
+                         "(surfacing.ReconstructParams.meshes; default %(default)s)")
     args = ap.parse_args()
     try:
         params, _ = method_setup(args.config, args.set, args.profile)
     except (ScanError, ValueError, OSError) as exc:
         raise SystemExit(f"accuracy: {exc}") from None
-    rows = run(Path(args.bodies), args.profile, params, sweep=args.calibrate_cv)
+    rows = run(Path(args.bodies), args.profile, params, sweep=args.calibrate_cv, meshes=args.meshes)
     if args.calibrate_cv:
         rows, chosen = cross_validated(rows)
     label = args.profile + (f" + leave-one-body-out calibration (parameters chosen: {chosen})"
                             if args.calibrate_cv else "")
-    changed = ([f"config {args.config}"] if args.config else []) + list(args.set)
+    changed = (([f"config {args.config}"] if args.config else []) + list(args.set)
+               + ([f"meshes {args.meshes}"] if args.meshes != "crossing" else []))
     text = report(rows, label + (f"`, parameters `{'; '.join(changed)}" if changed else ""))
     print(text)
     if args.out:

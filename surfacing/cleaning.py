@@ -221,6 +221,21 @@ def remove_floor(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
     return v, f, int((~keep_v).sum()), plane_z
 
 
+def edge_defects(faces: np.ndarray) -> tuple[int, int]:
+    """Open edges (on one triangle: a hole's rim) and non-manifold edges (on
+    three or more) of a triangle mesh.
+
+    Args:
+        faces: (m, 3) int vertex indices.
+
+    Returns:
+        (open edges, non-manifold edges).
+    """
+    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+    _, count = np.unique(e, axis=0, return_counts=True)
+    return int(np.sum(count == 1)), int(np.sum(count > 2))
+
+
 def point_spacing(points: np.ndarray, sample_size: int = 5000) -> float:
     """Median distance from a point to its nearest neighbour (on a sample)."""
     from scipy.spatial import cKDTree

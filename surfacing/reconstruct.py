@@ -34,6 +34,12 @@ class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"
     Attributes:
         enabled: mesh point clouds before sectioning (False: section the raw
             slabs of points).
+        meshes: which scanner meshes are meshed again from their vertices, as
+            a cloud is: "crossing" (a closed surface that crosses itself: some
+            non-manifold edges, at most ``max_open_edges`` open ones), "never"
+            (sectioned as they are, holes bridged per section) or "always".
+        max_open_edges: a mesh with more open edges than this (holes) is
+            sectioned as it is in "crossing" mode.
         voxel_spacings: grid edge as a multiple of the cloud's median point spacing...
         min_voxel_mm: ...but at least this, mm (memory and time grow as 1 / edge^3)...
         max_voxel_mm: ...and at most this, mm.
@@ -55,6 +61,8 @@ class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"
     """
 
     enabled: bool = param(True)
+    meshes: str = param("crossing", choices=("crossing", "never", "always"))
+    max_open_edges: int = param(0, ge=0, le=10**9)
     voxel_spacings: float = param(1.0, gt=0.0, le=20.0)
     min_voxel_mm: float = param(3.0, ge=0.5, le=50.0)
     max_voxel_mm: float = param(6.0, ge=0.5, le=50.0)

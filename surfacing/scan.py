@@ -8,7 +8,8 @@ from functools import cached_property
 
 import numpy as np
 
-from .cleaning import CleaningParams, CleaningReport, compact, point_spacing, remove_floor, remove_invalid, remove_stray
+from .cleaning import (CleaningParams, CleaningReport, compact, edge_defects, point_spacing, remove_floor,
+                       remove_invalid, remove_stray)
 from .errors import EmptyScanError
 from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross
 from .loading import RawScan, load_scan
@@ -191,9 +192,19 @@ def prepare_scan(
     if params.check_person:
         check_person(canon, params.frame)
     n_cloud = 0
-    if f is None and params.reconstruct.enabled:
+    rp = params.reconstruct
+    if f is not None and rp.enabled and rp.meshes != "never":
+        n_open, n_nonmanifold = edge_defects(f)
+        if rp.meshes == "always" or (n_nonmanifold > 0 and n_open <= rp.max_open_edges):
+            # a closed mesh that crosses itself breaks its sections into
+            # fragments; its vertices are meshed again as a cloud is (holes
+            # are bridged better per section)
+            notes.append(f"mesh with {n_open} open and {n_nonmanifold} non-manifold edges "
+                         "meshed again from its vertices")
+            f = None
+    if f is None and rp.enabled:
         n_cloud = len(canon)
-        canon, f, h = mesh_from_cloud(canon, point_spacing(canon), params.reconstruct)
+        canon, f, h = mesh_from_cloud(canon, point_spacing(canon), rp)
         ccross = face_cross(canon, f)
         notes.append(f"point cloud of {n_cloud} points meshed on a {h:.1f} mm grid ({len(canon)} vertices)")
     report = CleaningReport(

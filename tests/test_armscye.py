@@ -237,7 +237,7 @@ def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path, landmark_res
     r = find_landmarks(prepare_scan(path))
     assert any("scanner hole" in w for w in r.landmarks["axilla_left"].warnings)
     # meshed again from its vertices on request (ReconstructParams.meshes), the hole is closed over
-    remade = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes="defective")))
+    remade = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes="always")))
     assert any("25 open and 0 non-manifold edges meshed again" in n for n in remade.report.notes)
     assert not find_landmarks(remade).landmarks["axilla_left"].warnings
     assert not any("scanner hole" in w for w in r.landmarks["axilla_right"].warnings)

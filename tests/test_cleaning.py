@@ -36,3 +36,16 @@ def test_nan_vertices_are_cleaned_not_fatal(average_path, tmp_path):
     s = prepare_scan(path)
     assert s.report.invalid_vertices == 1
     assert np.isfinite(s.vertices).all()
+
+
+def test_edge_defects_count_open_and_non_manifold_edges():
+    import trimesh
+
+    from surfacing.cleaning import edge_defects
+
+    box = trimesh.creation.box()
+    f = np.asarray(box.faces)
+    assert edge_defects(f) == (0, 0)
+    assert edge_defects(f[1:]) == (3, 0)  # one triangle gone: a hole with a 3-edge rim
+    fin = np.vstack([f, [[f[0, 0], f[0, 1], len(box.vertices)]]])  # a third triangle on one edge
+    assert edge_defects(fin) == (2, 1)

@@ -103,3 +103,23 @@ def test_body_cloud_is_meshed_and_its_landmarks_match(average_path, tmp_path):
         assert abs(err) <= CLOUD_BOUNDS[prefix], (lid, err)
         checked += 1
     assert checked >= 11
+
+
+def test_a_closed_mesh_that_crosses_itself_is_meshed_again_one_with_holes_is_not(average_path, tmp_path):
+    from surfacing import ReconstructParams, ScanParams
+
+    m = trimesh.load(average_path, process=False)
+    f = np.asarray(m.faces)
+    # a closed fin (two faces back to back) on one edge of the closed surface: a non-manifold edge, no hole
+    a, b, p = f[0, 0], f[0, 1], len(m.vertices)
+    fin = trimesh.Trimesh(np.vstack([m.vertices, m.vertices[f[0]].mean(axis=0) + [0.0, 0.0, 5.0]]),
+                          np.vstack([f, [[a, b, p], [b, a, p]]]), process=False)
+    fin.export(tmp_path / "fin.ply")
+    s = prepare_scan(tmp_path / "fin.ply")
+    assert any("0 open and 1 non-manifold edges meshed again" in n for n in s.report.notes)
+    assert s.cloud_points == len(m.vertices) + 1
+    never = prepare_scan(tmp_path / "fin.ply", params=ScanParams(reconstruct=ReconstructParams(meshes="never")))
+    assert never.cloud_points == 0 and not any("meshed again" in n for n in never.report.notes)
+    # a hole as well: sectioned as it is (holes are bridged per section)
+    trimesh.Trimesh(fin.vertices, fin.faces[2:], process=False).export(tmp_path / "holed.ply")
+    assert prepare_scan(tmp_path / "holed.ply").cloud_points == 0

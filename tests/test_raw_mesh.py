@@ -1,0 +1,69 @@
+"""A raw-scanner-like mesh (occlusion holes, re-meshed with non-manifold edges,
+an inner sheet, noise; made by examples/make_raw_scans.py) gives every
+landmark, near where the clean sample gives it, and none on the wrong side
+of the body."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "examples"))
+
+import make_raw_scans as raw  # noqa: E402
+
+# |found on the raw copy - found on the clean sample|, mm, per landmark prefix: the
+# holes take the armpit (its point moves along the flat bottom of the armscye, and
+# the folds and mid-axilla points with it) and the skin under the chin
+NEAR_MM = {"axilla": 60.0, "front_axilla_fold": 45.0, "back_axilla_fold": 45.0, "front_mid_axilla": 45.0,
+           "back_mid_axilla": 45.0, "front_neck": 45.0}
+DEFAULT_NEAR_MM = 30.0
+
+
+@pytest.fixture(scope="module")
+def raw_result(average_path, tmp_path_factory):
+    from landmarks import find_landmarks
+    from surfacing import prepare_scan
+    from surfacing.cleaning import edge_defects
+
+    ref = json.loads((average_path.parent / "reference_landmarks.json").read_text())
+    pts = {k: np.asarray(v["position_mm"]) for k, v in ref["samples"][average_path.name]["landmarks"].items()}
+    m = trimesh.load(average_path, process=False)
+    v, f = np.asarray(m.vertices, dtype=float), np.asarray(m.faces)
+    drop = raw.occlusion_mask(v, f, pts)
+    v, f = raw.cluster(v, f[~drop], 4.0)
+    sv, sf = raw.inner_sheet(v, pts, np.random.default_rng(7))
+    f = np.vstack([f, sf + len(v)])
+    v = np.vstack([v, sv]) + np.random.default_rng(8).normal(0.0, 1.0, (len(v) + len(sv), 3))
+    n_open, n_nonmanifold = edge_defects(f)
+    path = tmp_path_factory.mktemp("raw") / "raw.ply"
+    trimesh.Trimesh(v, f, process=False).export(path)
+    return find_landmarks(prepare_scan(path)), float(drop.mean()), n_open, n_nonmanifold
+
+
+def test_the_copy_is_raw(raw_result):
+    _, occluded, n_open, n_nonmanifold = raw_result
+    assert 0.08 < occluded < 0.25 and n_open > 100 and n_nonmanifold > 10
+
+
+def test_every_landmark_is_found_near_the_clean_one(raw_result, landmark_results):
+    res = raw_result[0]
+    clean = landmark_results["female_average"]
+    for k, lm in res.landmarks.items():
+        assert lm.found, (k, lm.missing_reason)
+        prefix = k.replace("_left", "").replace("_right", "")
+        d = np.linalg.norm(np.asarray(lm.position) - clean.landmarks[k].position)
+        assert d < NEAR_MM.get(prefix, DEFAULT_NEAR_MM), (k, d)
+
+
+def test_no_landmark_on_the_wrong_side(raw_result):
+    lm = {k: np.asarray(v.position) for k, v in raw_result[0].landmarks.items()}
+    for k, p in lm.items():
+        if k.endswith("_left"):
+            assert p[0] > 0 and lm[k[:-5] + "_right"][0] < 0, k
+    assert lm["back_waist"][1] > lm["front_waist"][1] + 150.0  # the back waist on the back
+    assert lm["back_neck"][1] > lm["front_neck"][1]
