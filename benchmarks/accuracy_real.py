@@ -61,9 +61,10 @@ def _init(ref_path: str, subjects: list[str]) -> None:
         pass
 
 
-def process(args: tuple[str, str, str]) -> dict:
-    """One scan: landmarks, reference points in the canonical frame; never raises."""
-    path, key, profile = args
+def process(args: tuple[str, str, str, str, bool]) -> dict:
+    """One scan: landmarks, reference points in the canonical frame (with
+    ``sweep``, also the heights calibration chooses parameter values from); never raises."""
+    path, key, profile, meshes, sweep = args
     from landmarks import find_landmarks
     from scanblock.reference_frame import canonical_points
     from surfacing import ScanblockError, prepare_scan
@@ -71,7 +72,9 @@ def process(args: tuple[str, str, str]) -> dict:
     t0 = time.perf_counter()
     rec: dict = {"scan": Path(path).name, "key": key}
     try:
-        scan = prepare_scan(path)
+        from surfacing import ReconstructParams, ScanParams
+
+        scan = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes=meshes)))
         fr = scan.frame
         rec.update(up=fr.up, facing=list(fr.facing), stature=float(scan.stature))
         try:
@@ -85,6 +88,11 @@ def process(args: tuple[str, str, str]) -> dict:
         rec["landmarks"] = {k: list(l.position) for k, l in res.landmarks.items() if l.found}
         rec["missing"] = {k: l.missing_reason for k, l in res.landmarks.items() if not l.found}
         rec["warnings"] = {k: list(l.warnings) for k, l in res.landmarks.items() if l.warnings}
+        rec["uncorrected_z"] = {k: float(l.uncorrected[2]) for k, l in res.landmarks.items() if l.found}
+        if sweep:
+            from landmarks.calibrate import scan_variants
+
+            rec["variants"] = {par: {str(v): h for v, h in vals.items()} for par, vals in scan_variants(res).items()}
         rec["groups"] = dict(res.factors.groups)
         rec["bmi"] = res.factors.bmi
     except ScanblockError as exc:
@@ -103,7 +111,8 @@ def process(args: tuple[str, str, str]) -> dict:
     return rec
 
 
-def run(scans: list[Path], reference: str, profile: str, workers: int) -> list[dict]:
+def run(scans: list[Path], reference: str, profile: str, workers: int, meshes: str = "crossing",
+        sweep: bool = False) -> list[dict]:
     from scanblock.reference import read_reference, subject_id
 
     subjects = sorted({subject_id(p.name) for p in scans})
@@ -114,7 +123,7 @@ def run(scans: list[Path], reference: str, profile: str, workers: int) -> list[d
         if key is None:
             records.append({"scan": p.name, "key": None, "status": "no reference"})
         else:
-            jobs.append((str(p), key, profile))
+            jobs.append((str(p), key, profile, meshes, sweep))
     t0 = time.perf_counter()
     if workers <= 1:
         _init(reference, subjects)
@@ -308,6 +317,12 @@ def main() -> None:
     ap.add_argument("--out", help="folder for accuracy_real.md and records.json, or a .md file")
     ap.add_argument("--workers", type=int, default=2, help="worker processes (default %(default)d)")
     ap.add_argument("--limit", type=int, help="only the first N scans (a quick look)")
+    ap.add_argument("--sweep", action="store_true",
+                    help="also record the heights calibration tunes parameters from "
+                         "(for benchmarks/calibrate_real.py)")
+    ap.add_argument("--meshes", default="crossing", choices=("crossing", "never", "always"),
+                    help="which scanner meshes are meshed again from their vertices "
+                         "(surfacing.ReconstructParams.meshes; default %(default)s)")
     ap.add_argument("--records", help="report the records.json of an earlier run instead of running again")
     args = ap.parse_args()
     from surfacing import ScanblockError
@@ -326,7 +341,7 @@ def main() -> None:
     if args.limit:
         scans = scans[:args.limit]
     try:
-        records = run(scans, args.reference, args.profile, args.workers)
+        records = run(scans, args.reference, args.profile, args.workers, args.meshes, args.sweep)
     except ScanblockError as exc:
         raise SystemExit(f"accuracy_real: {exc}") from None
     md = report(records, args.reference, args.profile)

@@ -138,3 +138,17 @@ def test_placement_parameters_are_checked():
     with pytest.raises(ParameterError):
         CorrectionParams(onto_surface_min_mm=5.0, onto_surface_max_mm=2.0)
     assert LandmarkParams().with_overrides({"correction.onto_surface": False}).correction.onto_surface is False
+
+
+def test_the_sizestream_profile_lifts_the_axilla_by_its_bmi_offset(landmark_results):
+    from landmarks.corrections import active_rules, apply_offsets, builtin_profiles, load_profile
+
+    assert "sizestream" in builtin_profiles()
+    prof = load_profile("sizestream")
+    base = landmark_results["female_average"]
+    assert base.factors.groups["bmi"] == "normal"
+    rules = active_rules(prof, base.factors)
+    lm, done = apply_offsets(dict(base.landmarks), rules)
+    # Size Stream's armpit lies 44 mm above the study's axilla on normal-BMI bodies
+    lift = lm["axilla_left"].position[2] - base.landmarks["axilla_left"].position[2]
+    assert 40.0 < lift < 50.0 and any(c.landmark == "axilla_left" for c in done)
