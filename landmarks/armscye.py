@@ -168,6 +168,33 @@ def _slope_below(body: Body, z_ref: float, span_mm: tuple[float, float], value, 
     return float(np.polyfit(zs, vs, 1)[0]) if len(zs) >= min_sections else None
 
 
+def contact_notch(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
+    """Mean depth (mm) of the front and back notches between arm and torso in
+    the stack section ``contact_check_above_mm`` above the temporary axilla:
+    the deepest points, inside the section's convex hull, within
+    ``contact_band_mm`` laterally of the temporary axilla in front of and
+    behind the section's middle depth (None without a section there).  Deep
+    notches that high mean the arm lies against the chest above the
+    temporary axilla, not that the armpit is there."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    t = body.stack[body.index(ax[2] + p.contact_check_above_mm)].torso
+    if t is None or len(t.points) < 4:
+        return None
+    q = t.points  # horizontal plane: local (u, v) = world (x, y)
+    try:
+        eq = ConvexHull(q).equations
+    except QhullError:
+        return None
+    inside = np.min(-(q @ eq[:, :2].T + eq[:, 2]), axis=1)
+    sgn = 1.0 if side == "left" else -1.0
+    near = np.abs(sgn * (q[:, 0] - ax[0])) < p.contact_band_mm
+    mid = np.median(q[:, 1])
+    depths = [float(inside[near & half].max()) if (near & half).any() else 0.0
+              for half in (q[:, 1] < mid, q[:, 1] >= mid)]
+    return float(np.mean(depths))
+
+
 def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
     """Angle (deg) of the upper arm from the vertical, outward positive: the
     slope of the line through the centroids of the arm's own loops in the
@@ -313,6 +340,11 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None 
     if not note and _hole_above(body, ax0, p):
         note = ("the armpit lies in a scanner hole (torso sections at the temporary axilla's height bridge one "
                 "on this side): the temporary axilla, and the axilla and shoulder found from it, may be off",)
+    depth = None if note else contact_notch(body, ax0, side, p)
+    contact = (() if depth is None or depth <= p.contact_notch_mm else (
+        f"the arm lies against the chest above the temporary axilla (the arm-torso notches are still "
+        f"{depth:.0f} mm deep {p.contact_check_above_mm:.0f} mm above it): the axilla found is the bottom of "
+        "the contact and may lie well below the armpit, the folds with it",))
     gap = arm_gap(body, ax0, side, p)
     angle = shift = None
     if p.shoulder_mode == "ridge":
@@ -347,7 +379,8 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None 
         out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "temporary axilla (armscye curve open below)",
                                             note + ("the armscye section is not a closed ring below the armpit",))
     else:
-        out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve", note)
+        out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve",
+                                            note + contact)
     by_lean = p.fold_back_reference == "back_line" and p.fold_mode == "ends"  # "width" has no back end of its own
     slope = back_line_slope(body, float(axilla[2]), p) if by_lean else None
     lean = 0.0 if slope is None else slope - p.fold_back_line_upright_slope
@@ -362,7 +395,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None 
         how = ("end of the first transverse line widening < " if p.fold_mode == "width"
                else "first transverse line whose end moves < half of ")
         out[f"{name}_{side}"] = Landmark.at(f"{name}_{side}", pt, f"{how}{p.fold_threshold_mm} mm",
-                                            lean_note if name == "back_axilla_fold" else ())
+                                            contact + (lean_note if name == "back_axilla_fold" else ()))
     for name, fpt, pick in (("front_mid_axilla", fold[0], np.argmin), ("back_mid_axilla", fold[1], np.argmax)):
         zm = 0.5 * (sh[2] + fpt[2])
         us = points_at(arm, 2, zm)

@@ -176,6 +176,11 @@ class ArmscyeParams(Params, group="armscye", relations=(
             horizontally, warns that the armpit lies in a hole, mm (meshes only).
         axilla_hole_bridge_spacings: a span of a bridged loop longer than this
             many median point spacings is a bridge across the hole.
+        contact_check_above_mm, contact_band_mm, contact_notch_mm: a warning
+            says the arm lies against the chest above the temporary axilla
+            when, in the stack section the first distance above it, the
+            notches between arm and torso within the second distance of it
+            laterally are on average deeper than the third, mm.
         arm_gap_span_mm: (from, to) depth below the temporary axilla of the
             stack sections whose arm-to-torso gaps give the arm gap, mm
             (:attr:`landmarks.ShapeFactors.arm_gap_mm`).
@@ -220,3 +225,6 @@ class ArmscyeParams(Params, group="armscye", relations=(
     axilla_hole_reach_mm: float = param(40.0, gt=0.0, le=500.0)
     axilla_hole_bridge_spacings: float = param(5.0, gt=1.0, le=1000.0)
     arm_gap_span_mm: tuple[float, float] = span((20.0, 80.0), ge=0.0, le=1000.0)
+    contact_check_above_mm: float = param(100.0, gt=0.0, le=500.0)
+    contact_band_mm: float = param(40.0, gt=0.0, le=300.0)
+    contact_notch_mm: float = param(15.0, gt=0.0, le=300.0)

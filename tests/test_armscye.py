@@ -413,3 +413,49 @@ def test_sections_without_a_torso_loop_are_left_out():
     for i in np.flatnonzero(body.heights > 1150.0):  # a scanner hole takes the torso of the upper half
         body.stack[i].torso = None
     assert arm_gap(body, GAP_AXILLA, "left", p) == pytest.approx(12.0, abs=1e-6)
+
+
+# --- arm against the chest above the temporary axilla ------------------------------
+
+
+class _ContactStack:
+    """Stand-in stack: one horizontal section 100 mm above the temporary axilla
+    whose torso loop is a torso circle (radius 120) merged, when ``arm``, with
+    an arm circle (radius 45) pressed against its side (centre at x = 155)."""
+
+    def __init__(self, arm: bool):
+        from shapely.geometry import Point
+
+        from surfacing.sections import Loop
+
+        shape = Point(0.0, 0.0).buffer(120.0, 256)
+        if arm:
+            shape = shape.union(Point(155.0, 0.0).buffer(45.0, 128))
+        pts = np.asarray(shape.exterior.coords)[:-1]
+        torso = Loop(pts, label="torso")
+        self.heights = np.array([CONTACT_AX[2] + 100.0])
+        self.stack = [type("S", (), {"loops": [torso], "torso": torso})()]
+
+    def index(self, z):
+        return 0
+
+
+CONTACT_AX = np.array([150.0, 0.0, 1150.0])
+
+
+def test_the_arm_torso_notch_is_measured_where_the_arm_presses_the_chest():
+    from landmarks.armscye import contact_notch
+
+    p = ArmscyeParams()
+    # the junction of the two circles lies inside their common hull by the
+    # distance from it to the circles' outer tangent line
+    x_j = (155.0**2 + 120.0**2 - 45.0**2) / (2 * 155.0)
+    y_j = np.sqrt(120.0**2 - x_j**2)
+    sin_a = (120.0 - 45.0) / 155.0                    # the tangent line's slope angle
+    n = np.array([sin_a, np.sqrt(1 - sin_a**2)])      # its unit normal, outward (+y side)
+    depth = 120.0 - np.array([x_j, y_j]) @ n
+    got = contact_notch(_ContactStack(True), CONTACT_AX, "left", p)
+    assert got == pytest.approx(depth, abs=1.0) and got > p.contact_notch_mm
+    assert contact_notch(_ContactStack(False), CONTACT_AX, "left", p) < 1.0  # a torso alone has no notch
+    # the right side's band holds no junction
+    assert contact_notch(_ContactStack(True), CONTACT_AX * [-1, 1, 1], "right", p) < 1.0
