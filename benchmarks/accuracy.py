@@ -32,6 +32,7 @@ from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks
 from scanblock.validation import compare
 from scanblock.options import method_setup
 from surfacing import ReconstructParams, ScanError, ScanParams, prepare_scan
+from surfacing.reconstruct import MESH_MODES
 
 TOLERANCE_MM = 4.0  # ISO 20685-1 maximum allowable error for heights
 FACTORS = ("bmi", "neck", "shoulder", "upper_body", "arms", "input")
@@ -52,7 +53,7 @@ def truth_heights(t: dict[str, np.ndarray]) -> dict[str, float]:
 
 
 def run(bodies_dir: Path, profile: str, params: LandmarkParams = LandmarkParams(), sweep: bool = False,
-        meshes: str = "crossing") -> list[dict]:
+        meshes: str = ReconstructParams().meshes) -> list[dict]:
     """Landmarks of every body against its truth (with ``sweep``, also the back
     and side neck heights for each girth deviation that calibration may choose)."""
     from landmarks.calibrate import scan_variants
@@ -191,7 +192,7 @@ def main() -> None:
     ap.add_argument("--config", help="TOML file of method parameters (as `scanblock landmarks --config`)")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
                     help="override one method parameter (as `scanblock landmarks --set`)")
-    ap.add_argument("--meshes", default="crossing", choices=("crossing", "never", "always"),
+    ap.add_argument("--meshes", default=ReconstructParams().meshes, choices=MESH_MODES,
                     help="which scanner meshes are meshed again from their vertices "
                          "(surfacing.ReconstructParams.meshes; default %(default)s)")
     args = ap.parse_args()
@@ -205,7 +206,7 @@ def main() -> None:
     label = args.profile + (f" + leave-one-body-out calibration (parameters chosen: {chosen})"
                             if args.calibrate_cv else "")
     changed = (([f"config {args.config}"] if args.config else []) + list(args.set)
-               + ([f"meshes {args.meshes}"] if args.meshes != "crossing" else []))
+               + ([f"meshes {args.meshes}"] if args.meshes != ReconstructParams().meshes else []))
     text = report(rows, label + (f"`, parameters `{'; '.join(changed)}" if changed else ""))
     print(text)
     if args.out:

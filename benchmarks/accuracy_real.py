@@ -37,6 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
+from surfacing.reconstruct import MESH_MODES, ReconstructParams
+
 from scanblock.reference_frame import SCAN_FILES as SCAN_SUFFIXES
 from scanblock.validation import DEFAULT_TOLERANCE_MM as TOLERANCE_MM  # ISO 20685-1, heights
 
@@ -67,13 +69,11 @@ def process(args: tuple[str, str, str, str, bool]) -> dict:
     path, key, profile, meshes, sweep = args
     from landmarks import find_landmarks
     from scanblock.reference_frame import canonical_points
-    from surfacing import ScanblockError, prepare_scan
+    from surfacing import ScanblockError, ScanParams, prepare_scan
 
     t0 = time.perf_counter()
     rec: dict = {"scan": Path(path).name, "key": key}
     try:
-        from surfacing import ReconstructParams, ScanParams
-
         scan = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes=meshes)))
         fr = scan.frame
         rec.update(up=fr.up, facing=list(fr.facing), stature=float(scan.stature))
@@ -111,7 +111,7 @@ def process(args: tuple[str, str, str, str, bool]) -> dict:
     return rec
 
 
-def run(scans: list[Path], reference: str, profile: str, workers: int, meshes: str = "crossing",
+def run(scans: list[Path], reference: str, profile: str, workers: int, meshes: str = ReconstructParams().meshes,
         sweep: bool = False) -> list[dict]:
     from scanblock.reference import read_reference, subject_id
 
@@ -206,7 +206,9 @@ def height_table(records: list[dict], ids: list[str], med: dict[str, float], n_g
     return lines
 
 
-def report(records: list[dict], reference: str, profile: str) -> str:
+def report(records: list[dict], reference: str, profile: str, per_scan: bool = True) -> str:
+    """The tables as markdown; ``per_scan=False`` leaves out the rows of the
+    gross failures by scan (aggregates only, for data whose licence asks it)."""
     from landmarks import LANDMARK_IDS
 
     ok = [r for r in records if r.get("status") == "ok"]
@@ -299,8 +301,10 @@ def report(records: list[dict], reference: str, profile: str) -> str:
     by_scan = defaultdict(list)
     for x in gross:
         by_scan[x["scan"]].append(x)
-    lines += ["", f"{len(gross)} failures on {len(by_scan)} of {len(ok)} scans.", "",
-              "| scan | BMI | landmark | height dif | beyond median | 3D | offset x, y, z | criterion |",
+    lines += ["", f"{len(gross)} failures on {len(by_scan)} of {len(ok)} scans."]
+    if not per_scan:
+        return "\n".join(lines) + "\n"
+    lines += ["", "| scan | BMI | landmark | height dif | beyond median | 3D | offset x, y, z | criterion |",
               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for sc in sorted(by_scan, key=lambda s: (-len(by_scan[s]), s)):
         for x in by_scan[sc]:
@@ -317,10 +321,11 @@ def main() -> None:
     ap.add_argument("--out", help="folder for accuracy_real.md and records.json, or a .md file")
     ap.add_argument("--workers", type=int, default=2, help="worker processes (default %(default)d)")
     ap.add_argument("--limit", type=int, help="only the first N scans (a quick look)")
+    ap.add_argument("--aggregate", action="store_true", help="leave out the per-scan failure rows")
     ap.add_argument("--sweep", action="store_true",
                     help="also record the heights calibration tunes parameters from "
                          "(for benchmarks/calibrate_real.py)")
-    ap.add_argument("--meshes", default="crossing", choices=("crossing", "never", "always"),
+    ap.add_argument("--meshes", default=ReconstructParams().meshes, choices=MESH_MODES,
                     help="which scanner meshes are meshed again from their vertices "
                          "(surfacing.ReconstructParams.meshes; default %(default)s)")
     ap.add_argument("--records", help="report the records.json of an earlier run instead of running again")
@@ -329,7 +334,7 @@ def main() -> None:
 
     if args.records:
         d = json.loads(Path(args.records).read_text())
-        print(report(d["records"], d["reference"], d["profile"]), end="")
+        print(report(d["records"], d["reference"], d["profile"], per_scan=not args.aggregate), end="")
         return
     if not args.scans or not args.reference:
         ap.error("--scans and --reference are needed (or --records)")
@@ -344,7 +349,7 @@ def main() -> None:
         records = run(scans, args.reference, args.profile, args.workers, args.meshes, args.sweep)
     except ScanblockError as exc:
         raise SystemExit(f"accuracy_real: {exc}") from None
-    md = report(records, args.reference, args.profile)
+    md = report(records, args.reference, args.profile, per_scan=not args.aggregate)
     print(md, end="")
     if args.out:
         out = Path(args.out)

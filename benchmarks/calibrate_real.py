@@ -93,9 +93,7 @@ def main() -> None:
     cv, chosen = cross_validated(records)
     label = "none + leave-one-subject-out calibration (parameter rules chosen: " + (
         ", ".join(f"{k} in {n} profiles" for k, n in sorted(chosen.items())) or "none") + ")"
-    text = report(cv, d["reference"], label)
-    if args.aggregate:
-        text = text.split("\n| scan | BMI |")[0].rstrip() + "\n"
+    text = report(cv, d["reference"], label, per_scan=not args.aggregate)
     print(text)
     if args.out:
         Path(args.out).write_text(text)

@@ -19,10 +19,11 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
+from .armpit_checks import contact_notch, hole_above
 from .body import Body, points_at
 from .params import ArmscyeParams
 from .results import Landmark
-from .shoulder import offsets_shoulder, ridge_shoulder
+from .shoulder import ShoulderPoint, offsets_shoulder, ridge_shoulder
 
 _IDS = ("shoulder", "axilla", "front_axilla_fold", "back_axilla_fold", "front_mid_axilla", "back_mid_axilla")
 
@@ -54,6 +55,14 @@ def temporary_axilla(body: Body, side: str, p: ArmscyeParams) -> np.ndarray | No
     return best
 
 
+def _torso_side(torso, side: str) -> tuple[float, float, float]:
+    """(sign, centre, edge) of a horizontal torso loop on one side: +1 left,
+    -1 right, and the signed x of its centroid and of its outermost point
+    (horizontal plane: local (u, v) = world (x, y))."""
+    sgn = 1.0 if side == "left" else -1.0
+    return sgn, sgn * float(torso.centroid[0]), float(np.max(sgn * torso.points[:, 0]))
+
+
 def _arm_loop(sec, side: str, p: ArmscyeParams):
     """The arm's own loop in a stack section: the largest loop labelled as
     that arm whose centre lies beyond the torso loop's side (smaller than
@@ -62,8 +71,7 @@ def _arm_loop(sec, side: str, p: ArmscyeParams):
     torso = sec.torso
     if torso is None:
         return None
-    sgn = 1.0 if side == "left" else -1.0
-    edge = np.max(sgn * torso.points[:, 0])  # horizontal plane: local (u, v) = world (x, y)
+    sgn, _, edge = _torso_side(torso, side)
     arms = [lp for lp in sec.loops if lp.label == f"arm_{side}" and lp.area > p.min_arm_area_mm2
             and sgn * lp.centroid[0] > edge]
     return max(arms, key=lambda lp: lp.area) if arms else None
@@ -82,33 +90,10 @@ def _arm_torso_gap(sec, side: str, p: ArmscyeParams) -> tuple[float, np.ndarray]
     k = int(np.argmin(d))
     # an arm meets the torso at its side: hair hanging down the back, or an
     # arm held behind it, comes closest to the back
-    sgn = 1.0 if side == "left" else -1.0
-    centre, edge = sgn * torso.centroid[0], np.max(sgn * torso.points[:, 0])
+    sgn, centre, edge = _torso_side(torso, side)
     if sgn * torso.points[j[k], 0] < centre + p.arm_gap_min_lateral_fraction * (edge - centre):
         return None
     return float(d[k]), 0.5 * (arm.points[k] + torso.points[j[k]])
-
-
-def _hole_above(body: Body, ax: np.ndarray, p: ArmscyeParams) -> bool:
-    """Whether a torso loop of the stack sections within ``axilla_hole_check_mm``
-    of the temporary axilla's height crossed a hole in the scan next to it (a
-    bridging span, longer than ``axilla_hole_bridge_spacings`` median point
-    spacings, with its middle within ``axilla_hole_reach_mm`` of it): where a
-    hole takes the armpit, the arm is merged with the torso across it, or its
-    own loop ends early, and the highest section holding it apart is no longer
-    just below the armpit."""
-    zs = body.heights
-    for i in np.flatnonzero(np.abs(zs - ax[2]) <= p.axilla_hole_check_mm):
-        t = body.stack[i].torso
-        if t is None or not t.bridged:
-            continue
-        pts = t.points
-        seg = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
-        mid = 0.5 * (np.roll(pts, -1, axis=0) + pts)
-        long = seg > p.axilla_hole_bridge_spacings * np.median(seg)
-        if np.any(np.linalg.norm(mid[long] - np.asarray(ax[:2]), axis=1) <= p.axilla_hole_reach_mm):
-            return True
-    return False
 
 
 def arm_gap(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
@@ -166,33 +151,6 @@ def _slope_below(body: Body, z_ref: float, span_mm: tuple[float, float], value, 
             zs.append(body.heights[i])
             vs.append(v)
     return float(np.polyfit(zs, vs, 1)[0]) if len(zs) >= min_sections else None
-
-
-def contact_notch(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
-    """Mean depth (mm) of the front and back notches between arm and torso in
-    the stack section ``contact_check_above_mm`` above the temporary axilla:
-    the deepest points, inside the section's convex hull, within
-    ``contact_band_mm`` laterally of the temporary axilla in front of and
-    behind the section's middle depth (None without a section there).  Deep
-    notches that high mean the arm lies against the chest above the
-    temporary axilla, not that the armpit is there."""
-    from scipy.spatial import ConvexHull, QhullError
-
-    t = body.stack[body.index(ax[2] + p.contact_check_above_mm)].torso
-    if t is None or len(t.points) < 4:
-        return None
-    q = t.points  # horizontal plane: local (u, v) = world (x, y)
-    try:
-        eq = ConvexHull(q).equations
-    except QhullError:
-        return None
-    inside = np.min(-(q @ eq[:, :2].T + eq[:, 2]), axis=1)
-    sgn = 1.0 if side == "left" else -1.0
-    near = np.abs(sgn * (q[:, 0] - ax[0])) < p.contact_band_mm
-    mid = np.median(q[:, 1])
-    depths = [float(inside[near & half].max()) if (near & half).any() else 0.0
-              for half in (q[:, 1] < mid, q[:, 1] >= mid)]
-    return float(np.mean(depths))
 
 
 def arm_abduction(body: Body, ax: np.ndarray, side: str, p: ArmscyeParams) -> float | None:
@@ -320,6 +278,24 @@ def _folds(arm: SectionCurve, z_axilla: float, z_shoulder: float,
     return None if front is None or back is None else (front, back)
 
 
+def _shoulder(body: Body, ax0: np.ndarray, side: str, p: ArmscyeParams, z_limit: float) -> ShoulderPoint | None:
+    """The shoulder point by ``shoulder_mode``: the ridge line's bend, or the
+    study's sections at fixed offsets moved by the arm's angle."""
+    sgn = 1.0 if side == "left" else -1.0
+    if p.shoulder_mode == "ridge":
+        return ridge_shoulder(body, ax0, sgn, p, z_limit)
+    angle = arm_abduction(body, ax0, side, p)
+    shift = shoulder_shift(angle, p)
+    sh = offsets_shoulder(body, ax0, sgn, p, shift)
+    if sh is None:
+        return None
+    if angle is None:
+        return ShoulderPoint(sh, "mean of the highest points of three shoulder sections", (
+            "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",))
+    return ShoulderPoint(sh, "mean of the highest points of three shoulder sections (arm at "
+                         f"{angle:.0f} deg from vertical: sections moved {shift:+.1f} mm outward)")
+
+
 def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None = None) -> ArmscyeResult:
     """Find the shoulder, axilla, fold and mid-axilla points of one side.
 
@@ -337,7 +313,7 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None 
         note = ("the arm never separates from the torso: armpit from the coronal outline",)
     if ax0 is None:
         return _missing(side, "the arm never separates from the torso and the coronal outline has no armpit crease")
-    if not note and _hole_above(body, ax0, p):
+    if not note and hole_above(body, ax0, p):
         note = ("the armpit lies in a scanner hole (torso sections at the temporary axilla's height bridge one "
                 "on this side): the temporary axilla, and the axilla and shoulder found from it, may be off",)
     depth = None if note else contact_notch(body, ax0, side, p)
@@ -346,22 +322,10 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None 
         f"{depth:.0f} mm deep {p.contact_check_above_mm:.0f} mm above it): the axilla found is the bottom of "
         "the contact and may lie well below the armpit, the folds with it",))
     gap = arm_gap(body, ax0, side, p)
-    angle = shift = None
-    if p.shoulder_mode == "ridge":
-        found = ridge_shoulder(body, ax0, sgn, p, body.scan.stature if z_limit is None else z_limit)
-        sh = None if found is None else found.position
-        how, sh_note = ("", note) if found is None else (found.method, note + found.notes)
-    else:
-        angle = arm_abduction(body, ax0, side, p)
-        shift = shoulder_shift(angle, p)
-        sh = offsets_shoulder(body, ax0, sgn, p, shift)
-        how = "mean of the highest points of three shoulder sections"
-        if angle is not None:
-            how += f" (arm at {angle:.0f} deg from vertical: sections moved {shift:+.1f} mm outward)"
-        sh_note = note if angle is not None else note + (
-            "arm angle not measured (the arm is not apart below the armpit): the study's fixed shoulder section offsets",)
-    if sh is None:
+    found = _shoulder(body, ax0, side, p, body.scan.stature if z_limit is None else z_limit)
+    if found is None:
         return _missing(side, "no shoulder sections found", gap)
+    sh, how, sh_note = found.position, found.method, note + found.notes
     d = sh - ax0
     n = np.cross(d, (0.0, 1.0, 0.0))
     n = n / np.linalg.norm(n) * (1.0 if n[0] * sgn > 0 else -1.0)

@@ -22,6 +22,9 @@ from surfacing import Plane
 from .body import Body, extreme, points_at
 from .params import ArmscyeParams
 
+#: Samples of the ridge line's spline per ridge point where its bend is sought.
+_BEND_SAMPLES_PER_POINT = 8
+
 
 @dataclass(frozen=True)
 class ShoulderPoint:
@@ -103,7 +106,7 @@ def ridge_shoulder(body: Body, ax: np.ndarray, sgn: float, p: ArmscyeParams,
         return None
     s = sgn * line[:, 0]
     spline = make_smoothing_spline(s, line[:, 2], lam=p.shoulder_ridge_smoothing)
-    ss = np.linspace(s[0], s[-1], 8 * len(s))
+    ss = np.linspace(s[0], s[-1], _BEND_SAMPLES_PER_POINT * len(s))
     d1, d2 = spline(ss, 1), spline(ss, 2)
     i = int(np.argmin(d2 / (1.0 + d1 * d1) ** 1.5))
     notes: tuple[str, ...] = ()

@@ -104,13 +104,13 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams,
             if back is not None:
                 zs.append(z)
                 ys.append(back[1])
+    zs, ys = np.array(zs), np.array(ys)
     if len(zs) >= p.min_sections:
         # a back point far off its neighbours' is a bridge across a scanner hole
         from scipy.ndimage import median_filter
 
-        ok = np.abs(np.array(ys) - median_filter(np.array(ys), p.profile_median_sections, mode="nearest")) \
-            <= p.profile_outlier_mm
-        zs, ys = list(np.array(zs)[ok]), list(np.array(ys)[ok])
+        ok = np.abs(ys - median_filter(ys, p.profile_median_sections, mode="nearest")) <= p.profile_outlier_mm
+        zs, ys = zs[ok], ys[ok]
     if len(zs) < p.min_sections:
         return _missing("too few waist sections cross the mid-sagittal plane")
     prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)

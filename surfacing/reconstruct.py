@@ -27,6 +27,10 @@ from .cleaning import point_spacing
 from .params import Params, param
 
 
+#: How :attr:`ReconstructParams.meshes` treats scanner meshes.
+MESH_MODES = ("crossing", "never", "always")
+
+
 @dataclass(frozen=True)
 class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"),)):
     """Parameters of meshing a point cloud.
@@ -61,7 +65,7 @@ class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"
     """
 
     enabled: bool = param(True)
-    meshes: str = param("crossing", choices=("crossing", "never", "always"))
+    meshes: str = param("crossing", choices=MESH_MODES)
     max_open_edges: int = param(0, ge=0, le=10**9)
     voxel_spacings: float = param(1.0, gt=0.0, le=20.0)
     min_voxel_mm: float = param(3.0, ge=0.5, le=50.0)
