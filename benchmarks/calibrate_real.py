@@ -9,7 +9,8 @@ subject (scans of one person, e.g. ``csr0053a-F-LRSnp`` and
 ``csr0053a-F-LRSnp-Bust``, are left out together) a profile is calibrated on
 all the other subjects with :func:`landmarks.calibrate.calibrate` (the
 procedure of ``scanblock calibrate``) and applied to its heights
-(:func:`landmarks.calibrate.apply_heights`); the tables are those of
+(:func:`landmarks.calibrate.apply_heights`, and its horizontal offsets
+added: not put back on the surface as the pipeline puts them); the tables are those of
 ``accuracy_real.py``.  ``--profile-out`` also writes the profile calibrated on
 every subject, which ``scanblock calibrate SCANS --reference FILE`` reproduces.
 
@@ -41,15 +42,17 @@ def samples_of(records: list[dict]) -> list:
         if r.get("status") != "ok" or not r.get("reference"):
             continue
         variants = {par: {float(v): h for v, h in vals.items()} for par, vals in r.get("variants", {}).items()}
+        xy = {k: (float(p[0]), float(p[1])) for k, p in r["landmarks"].items() if p is not None}
         out.append(Sample(r["key"], r["groups"], dict(r["uncorrected_z"]),
-                          {k: float(p[2]) for k, p in r["reference"].items()}, variants))
+                          {k: float(p[2]) for k, p in r["reference"].items()}, variants,
+                          xy, {k: (float(p[0]), float(p[1])) for k, p in r["reference"].items()}))
     return out
 
 
 def cross_validated(records: list[dict]) -> tuple[list[dict], dict[str, int]]:
     """The records with every height corrected by the profile of the other
     subjects; and how often each parameter rule was chosen."""
-    from landmarks.calibrate import apply_heights, calibrate
+    from landmarks.calibrate import apply_heights, calibrate, horizontal_offsets
     from scanblock.reference import subject_id
 
     samples = samples_of(records)
@@ -71,7 +74,9 @@ def cross_validated(records: list[dict]) -> tuple[list[dict], dict[str, int]]:
                     k = f"{rule.parameter} = {rule.value:g} for {', '.join(rule.landmarks)}"
                     chosen[k] = chosen.get(k, 0) + 1
         z = apply_heights(profiles[sid], s.groups, s.measured, s.variants)
-        lm = {k: [p[0], p[1], float(z[k])] if k in z else p for k, p in r["landmarks"].items()}
+        dxy = horizontal_offsets(profiles[sid], s.groups)
+        lm = {k: [p[0] + dxy.get(k, (0.0, 0.0))[0], p[1] + dxy.get(k, (0.0, 0.0))[1], float(z[k])] if k in z else p
+              for k, p in r["landmarks"].items()}
         out.append({**r, "landmarks": lm})
     return out, chosen
 

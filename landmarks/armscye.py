@@ -19,7 +19,7 @@ import numpy as np
 
 from surfacing import Plane, SectionCurve
 
-from .armpit_checks import contact_notch, hole_above
+from .armpit import contact_notch, crease_axilla, hole_above, notch_axilla, notch_profile
 from .body import Body, points_at
 from .params import ArmscyeParams
 from .results import Landmark
@@ -296,6 +296,27 @@ def _shoulder(body: Body, ax0: np.ndarray, side: str, p: ArmscyeParams, z_limit:
                          f"{angle:.0f} deg from vertical: sections moved {shift:+.1f} mm outward)")
 
 
+def notch_sweep(body: Body, p: ArmscyeParams, values) -> dict[float, dict[str, float]]:
+    """Heights of both axillae at the armpit crease for each
+    ``axilla_notch_fraction`` in ``values``: the data
+    :func:`landmarks.calibrate.calibrate` chooses the fraction from.
+
+    Returns:
+        fraction -> {landmark ID: canonical height, mm} (points not found left out).
+    """
+    out: dict[float, dict[str, float]] = {float(v): {} for v in values}
+    for side in ("left", "right"):
+        ax0 = temporary_axilla(body, side, p)
+        if ax0 is None:
+            continue
+        rows = notch_profile(body, ax0, side, p)
+        for v in values:
+            pt = notch_axilla(rows, ax0, p, float(v))
+            if pt is not None:
+                out[float(v)][f"axilla_{side}"] = float(pt[2])
+    return out
+
+
 def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None = None) -> ArmscyeResult:
     """Find the shoulder, axilla, fold and mid-axilla points of one side.
 
@@ -342,6 +363,8 @@ def find_armscye(body: Body, side: str, p: ArmscyeParams, z_limit: float | None 
         axilla = np.asarray(ax0, dtype=float)
         out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "temporary axilla (armscye curve open below)",
                                             note + ("the armscye section is not a closed ring below the armpit",))
+    elif p.axilla_notch_fraction > 0.0:
+        out[f"axilla_{side}"] = crease_axilla(body, ax0, axilla, side, p, note)
     else:
         out[f"axilla_{side}"] = Landmark.at(f"axilla_{side}", axilla, "lowest point of the armscye curve",
                                             note + contact)

@@ -7,8 +7,10 @@ groups whose mean difference was significant (its Tables 5-10 and Fig. 4).
 for each landmark it chooses the grouping (one offset for every body, or one
 per group of BMI, neck, shoulder or upper-body slope) that predicts held-out
 bodies best, and keeps an offset only where the paired t-test finds the mean
-difference significant.  Offsets are vertical, as the study's are: reference
-data are heights.
+difference significant.  Offsets are vertical, as the study's are, where the
+reference data are heights; where they are points (another scanner's
+landmark export), horizontal offsets are fitted the same way, per axis
+(``CalibrationParams.horizontal``).
 
 Where the samples carry the heights found with other values of a method
 parameter (:attr:`Sample.variants`: the girth deviation of the back neck
@@ -32,10 +34,11 @@ from scipy import stats
 
 from surfacing.params import Params, param, spec_of
 
-from .corrections import FACTORS, CorrectionRule, Profile
+from .corrections import FACTORS, WHOLE_POINT_PARAMETERS, CorrectionRule, Profile
+from .armscye import notch_sweep
 from .neck import DEVIATION_SETS, deviation_sweep
 from .paramfile import toml_text
-from .params import NeckParams
+from .params import ArmscyeParams, NeckParams
 
 #: Groupings a landmark's offsets may follow by default ("all": one offset for
 #: every body): the study's factors.  "arms" (arm gap, ours) can be added with
@@ -46,6 +49,7 @@ GROUPINGS = ("all", "bmi", "neck", "shoulder", "upper_body")
 #: The range of the girth deviation: the values calibration records must be
 #: ones a profile's parameter rule may set.
 _DEVIATION = spec_of(NeckParams, "girth_deviation")
+_NOTCH = spec_of(ArmscyeParams, "axilla_notch_fraction")
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,9 @@ class CalibrationParams(Params):
         deviation_grid: the girth deviations (step 3 of the neck) whose back
             and side neck heights :func:`landmarks.neck.deviation_sweep`
             records for calibration (the study: 0.09, thin group 0.11).
+        notch_grid: the axilla notch fractions (the armpit's crease,
+            :func:`landmarks.armscye.notch_sweep`) whose axilla heights are
+            recorded for calibration (the study's axilla: 0).
         parameter_min_gain: a parameter value replaces the one the landmarks
             were found with only where it lowers the held-out squared error of
             the landmarks it moves by at least this fraction.
@@ -74,6 +81,11 @@ class CalibrationParams(Params):
         tune_together: one value of a tunable parameter for every point it
             moves, as the study's thin-group 11 % moved the back and side neck
             points together; default: one value per point set of :data:`TUNABLE`.
+        horizontal: also fit horizontal offsets (x and y, each as the heights
+            are: its best grouping, significant offsets only) where the
+            samples carry reference points, not only heights (a scanner's
+            landmark export): a scanner that puts a point further back than
+            the study's definition does.
     """
 
     min_group_n: int = param(3, ge=2, le=1000)
@@ -82,11 +94,14 @@ class CalibrationParams(Params):
     deviation_grid: tuple[float, ...] = param((0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25,
                                                0.29, 0.33, 0.37, 0.41, 0.45, 0.49),
                                               ge=_DEVIATION.ge, le=_DEVIATION.le, min_length=1, distinct=True)
+    notch_grid: tuple[float, ...] = param((0.2, 0.25, 0.3, 0.35, 0.4, 0.5), gt=_NOTCH.ge, lt=_NOTCH.lt,
+                                          min_length=1, distinct=True)
     parameter_min_gain: float = param(0.1, ge=0.0, lt=1.0)
     back_neck_max_deviation: float = param(0.25, gt=0.0, le=1.0)
     second_grouping_min_gain: float = param(0.25, ge=0.0, le=1.0)
     groupings: tuple[str, ...] = param(GROUPINGS, choices=FACTORS, min_length=1)
     tune_together: bool = param(False)
+    horizontal: bool = param(True)
 
 
 @dataclass(frozen=True)
@@ -100,6 +115,9 @@ class Sample:
         reference: reference heights, mm.
         variants: heights found with other values of a method parameter:
             parameter -> value -> {landmark ID: height, mm}.
+        measured_xy, reference_xy: landmark ID -> (x, y), canonical mm, of
+            the uncorrected and the reference points where the reference has
+            points (horizontal offsets are fitted from them).
     """
 
     name: str
@@ -107,6 +125,8 @@ class Sample:
     measured: dict
     reference: dict
     variants: dict = field(default_factory=dict)
+    measured_xy: dict = field(default_factory=dict)
+    reference_xy: dict = field(default_factory=dict)
 
 
 #: Method parameters calibration may tune, and the sets of landmarks each one
@@ -115,6 +135,7 @@ class Sample:
 #: ``CalibrationParams.tune_together`` asks for one value for all of them.
 TUNABLE: dict[str, tuple[tuple[str, ...], ...]] = {
     "neck.girth_deviation": DEVIATION_SETS,
+    "armscye.axilla_notch_fraction": (("axilla_left", "axilla_right"),),
 }
 
 
@@ -145,7 +166,8 @@ def scan_variants(result, params: CalibrationParams = CalibrationParams()) -> di
     :class:`landmarks.LandmarkResult`): the heights of the points each
     :data:`TUNABLE` parameter moves, found with every value of its grid."""
     return {"neck.girth_deviation": deviation_sweep(result.body, result.params.neck, params.deviation_grid,
-                                                    result.params.confidence.flat_tolerance_mm)}
+                                                    result.params.confidence.flat_tolerance_mm),
+            "armscye.axilla_notch_fraction": notch_sweep(result.body, result.params.armscye, params.notch_grid)}
 
 
 def _offsets(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> dict[str, float]:
@@ -239,7 +261,37 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
                 chosen.append((grouping2, offs2))
         rules += [CorrectionRule(g, grp, (lid,), (0.0, 0.0, round(off, 2)))
                   for g, o in chosen for grp, off in sorted(o.items())]
+        whole = any(r.parameter in WHOLE_POINT_PARAMETERS and lid in r.landmarks for r in rules)
+        if params.horizontal and not whole:  # a point found again whole is not where measured_xy says
+            rules += _horizontal_rules(samples, lid, params)
     return Profile(name, description, tuple(rules))
+
+
+def _horizontal_rules(samples: list[Sample], lid: str, params: CalibrationParams) -> list[CorrectionRule]:
+    """Horizontal offset rules of one landmark: per axis the best grouping's
+    significant offsets, the axes of one group in one rule."""
+    rows = [s for s in samples if lid in s.measured_xy and lid in s.reference_xy]
+    if len(rows) < params.min_group_n:
+        return []
+    acc: dict[tuple[str, str], list[float]] = {}
+    for axis in (0, 1):
+        d = np.array([s.measured_xy[lid][axis] - s.reference_xy[lid][axis] for s in rows], dtype=float)
+        _, grouping, offs = _best_grouping(d, rows, params)
+        for grp, off in offs.items():
+            acc.setdefault((grouping, grp), [0.0, 0.0])[axis] = round(off, 2)
+    return [CorrectionRule(g, grp, (lid,), (v[0], v[1], 0.0)) for (g, grp), v in sorted(acc.items())]
+
+
+def horizontal_offsets(profile: Profile, groups: dict) -> dict[str, tuple[float, float]]:
+    """Landmark ID -> the (x, y) the profile's offsets add for a body in ``groups``, mm."""
+    out: dict[str, tuple[float, float]] = {}
+    for r in profile.rules:
+        if r.offset_mm is None or not r.applies(groups) or (r.offset_mm[0] == 0.0 and r.offset_mm[1] == 0.0):
+            continue
+        for k in r.landmarks:
+            x, y = out.get(k, (0.0, 0.0))
+            out[k] = (x + r.offset_mm[0], y + r.offset_mm[1])
+    return out
 
 
 #: The group of a body whose factor was not measured (or a landmark file that

@@ -8,8 +8,10 @@ position or as a ``parameter`` of the method set to ``value`` before the
 landmark is found again.  ``study`` (the published corrections), ``anny``
 (calibrated on generated bodies, ``benchmarks/make_anny_profile.py``) and
 ``none`` ship with scanblock; a user passes a file of their own for their
-scanner.  Offsets are vertical; a point they leave in the air is put back on
-the surface at its corrected height (:func:`onto_surface`).
+scanner.  The study's offsets are vertical; a calibration against another
+scanner's points may add horizontal ones.  A point they leave in the air (or,
+moved horizontally, inside the body) is put back on the surface at its
+corrected height (:func:`onto_surface`).
 """
 
 from __future__ import annotations
@@ -35,6 +37,14 @@ GROUPS = {
     "arms": ("close", "apart"),
 }
 FACTORS = tuple(GROUPS)
+
+#: Method parameters whose rule gives a point the whole position found again
+#: with the rule's value, not only its height: the armpit's crease is a point
+#: of its own, between the axilla folds inside the body (as a scanner's
+#: armpit is), not above the lowest point of the armscye curve.  It stays
+#: there (:func:`onto_surface` moves it only out of the air), and calibration
+#: fits it no horizontal offsets.
+WHOLE_POINT_PARAMETERS = frozenset({"armscye.axilla_notch_fraction"})
 
 
 @dataclass(frozen=True)
@@ -156,9 +166,10 @@ def onto_surface(body, lm: dict[str, Landmark], ids, p, always=()) -> tuple[dict
         lm: the landmarks, corrected.
         ids: the IDs a correction moved.
         p: :class:`landmarks.params.CorrectionParams`.
-        always: of those, the IDs a parameter rule gave a new height: they go
-            onto the surface from inside the body too (an offset's point only
-            from the air: the study's axilla offsets lift it into the armpit).
+        always: of those, the IDs a parameter rule gave a new height or an
+            offset moved horizontally: they go onto the surface from inside
+            the body too (a vertical offset's point only from the air: the
+            study's axilla offsets lift it into the armpit).
 
     Returns:
         The landmarks, and a correction ("surface") for each point moved: the

@@ -13,7 +13,7 @@ from .armscye import find_armscye
 from .back import find_back
 from .body import Body
 from .bust import find_bust
-from .corrections import Profile, active_rules, apply_offsets, load_profile, onto_surface
+from .corrections import WHOLE_POINT_PARAMETERS, Profile, active_rules, apply_offsets, load_profile, onto_surface
 from .neck import NeckResult, find_neck
 from .params import LandmarkParams
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
@@ -114,9 +114,8 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     ax_z = []
     ax_x: dict[str, float | None] = {"left": None, "right": None}
     gaps: list[float] = []
-    neck_base = [lm[k].position[2] for k in ("side_neck_left", "side_neck_right", "back_neck") if lm[k].found]
     for side in ("left", "right"):
-        r = find_armscye(body, side, params.armscye, min(neck_base) if neck_base else None)
+        r = find_armscye(body, side, params.armscye, _neck_base(lm))
         lm.update(r.landmarks)
         if r.armscye is not None:
             curves[f"armscye_{side}"] = r.armscye
@@ -142,9 +141,13 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     t["shape"] = time.perf_counter()
     rules = active_rules(prof, factors)
     lm, done = _parameter_rules(body, lm, rules, params, neck, tol)
-    by_rule = dict.fromkeys(c.landmark for c in done)
+    # a height a parameter rule set goes onto the surface from either side; a
+    # whole point found again (the armpit crease) stays where it was found
+    by_rule = dict.fromkeys(c.landmark for c in done if c.note.split(" = ")[0] not in WHOLE_POINT_PARAMETERS)
     lm, offs = apply_offsets(lm, rules)
     done += offs
+    # a horizontal offset slides a point along the surface: back onto it from either side
+    by_rule.update(dict.fromkeys(c.landmark for c in offs if c.offset_mm[0] or c.offset_mm[1]))
     lm, placed = onto_surface(body, lm, dict.fromkeys(c.landmark for c in done), params.correction, by_rule)
     done += placed
     t["corrections"] = time.perf_counter()
@@ -161,29 +164,49 @@ def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: Landmar
     found once per value; steps 1-2 are reused when only the girth deviation
     changes).  A rule sets the height only: across the body the point stays
     where the method found it (then goes onto the surface there), as a larger
-    deviation's own side neck points slide out over the shoulders.  A rule
+    deviation's own side neck points slide out over the shoulders; a
+    parameter of :data:`WHOLE_POINT_PARAMETERS` gives the whole point found
+    again (the armpit's crease lies between the folds, not above the lowest
+    point of the armscye curve).  A rule
     moves points, not curves: the neck line stays the one found with the
     method's own parameters (a larger deviation's plane often runs into the
     shoulders and gives none), so points it moved lie off it."""
     lm, done = dict(lm), []
-    reruns: dict[tuple[str, float], NeckResult | None] = {}
+    reruns: dict[tuple[str, float], dict[str, Landmark]] = {}
     for r in rules:
         if r.parameter is None:
             continue
         if (r.parameter, r.value) not in reruns:
-            p2 = params.with_overrides({r.parameter: r.value})
-            same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
-            reruns[(r.parameter, r.value)] = (find_neck(body, p2.neck, p2.neck.girth_deviation, tol,
-                                                        neck.minimum if same else None)
-                                              if r.parameter.startswith("neck.") else None)
-        rerun = reruns[(r.parameter, r.value)]
-        again = rerun.landmarks if rerun is not None else {}
+            reruns[(r.parameter, r.value)] = _found_again(body, lm, params, r.parameter, r.value, neck, tol)
+        again = reruns[(r.parameter, r.value)]
         for k in r.landmarks:
             if k in again and again[k].found and lm[k].found:
                 old = lm[k].position
-                new = (old[0], old[1], float(again[k].position[2]))
+                whole = r.parameter in WHOLE_POINT_PARAMETERS
+                new = tuple(again[k].position) if whole else (old[0], old[1], float(again[k].position[2]))
                 lm[k] = replace(again[k], position=new, uncorrected=lm[k].uncorrected,
-                                method=again[k].method + f"; height corrected {r.factor}={r.group}")
-                done.append(Correction(k, f"{r.factor}={r.group}", (0.0, 0.0, new[2] - old[2]),
+                                method=again[k].method + f"; {'found again' if whole else 'height corrected'} "
+                                                         f"{r.factor}={r.group}")
+                done.append(Correction(k, f"{r.factor}={r.group}", tuple(float(a - b) for a, b in zip(new, old)),
                                        f"{r.parameter} = {r.value}"))
     return lm, done
+
+
+def _found_again(body: Body, lm: dict[str, Landmark], params: LandmarkParams, parameter: str, value: float,
+                 neck: NeckResult, tol: float) -> dict[str, Landmark]:
+    """The landmarks of the family ``parameter`` belongs to (neck, armscye),
+    found again with it set to ``value`` (none for another family)."""
+    p2 = params.with_overrides({parameter: value})
+    if parameter.startswith("neck."):
+        same = replace(p2.neck, girth_deviation=params.neck.girth_deviation) == params.neck
+        return find_neck(body, p2.neck, p2.neck.girth_deviation, tol, neck.minimum if same else None).landmarks
+    if parameter.startswith("armscye."):
+        base = _neck_base(lm)
+        return {k: v for side in ("left", "right") for k, v in find_armscye(body, side, p2.armscye, base).landmarks.items()}
+    return {}
+
+
+def _neck_base(lm: dict[str, Landmark]) -> float | None:
+    """The neck's base height (the lowest of the back and side neck points), or None."""
+    z = [lm[k].position[2] for k in ("side_neck_left", "side_neck_right", "back_neck") if k in lm and lm[k].found]
+    return min(z) if z else None

@@ -95,6 +95,7 @@ class NeckParams(Params, group="neck", relations=(("tilt_step_deg", "<=", "tilt_
 @dataclass(frozen=True)
 class ArmscyeParams(Params, group="armscye", relations=(
         ("axilla_below_temporary_mm", "<", "armscye_below_mm"),
+        ("notch_reference_mm", "<", "notch_search_mm"),
         ("shoulder_abduction_limits_deg[0]", "<=", "shoulder_reference_abduction_deg"),
         ("shoulder_reference_abduction_deg", "<=", "shoulder_abduction_limits_deg[1]"))):
     """Shoulder, axilla, axilla folds and mid-axilla points (Table 1, 4-9).
@@ -181,6 +182,18 @@ class ArmscyeParams(Params, group="armscye", relations=(
             when, in the stack section the first distance above it, the
             notches between arm and torso within the second distance of it
             laterally are on average deeper than the third, mm.
+        axilla_notch_fraction: 0: the axilla is the lowest point of the
+            armscye curve (the study's); above 0: it is raised to the armpit's
+            crease, where going up from the temporary axilla the arm-torso
+            notches of the stack sections (within ``contact_band_mm`` of it)
+            have shallowed to this fraction of their deepest within
+            ``notch_reference_mm`` above it, halfway between the front and
+            back notches, inside the body (a scanner's construction point;
+            above an arm lying against the chest).
+        notch_reference_mm, notch_search_mm: the depth the notches shallow
+            from is the deepest within the first distance above the temporary
+            axilla; the crease is searched within the second, mm (none
+            found: the study's axilla, with a warning).
         arm_gap_span_mm: (from, to) depth below the temporary axilla of the
             stack sections whose arm-to-torso gaps give the arm gap, mm
             (:attr:`landmarks.ShapeFactors.arm_gap_mm`).
@@ -228,3 +241,6 @@ class ArmscyeParams(Params, group="armscye", relations=(
     contact_check_above_mm: float = param(100.0, gt=0.0, le=500.0)
     contact_band_mm: float = param(40.0, gt=0.0, le=300.0)
     contact_notch_mm: float = param(15.0, gt=0.0, le=300.0)
+    axilla_notch_fraction: float = param(0.0, ge=0.0, lt=1.0)
+    notch_reference_mm: float = param(20.0, gt=0.0, le=200.0)
+    notch_search_mm: float = param(200.0, ge=10.0, le=500.0)

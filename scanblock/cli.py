@@ -131,7 +131,8 @@ def _parser() -> argparse.ArgumentParser:
                                    "heights and write a profile of the significant per-group offsets, as the study "
                                    "derived its corrections; pass it to --profile. Scans (slower: they are landmarked "
                                    "here with the default parameters, units and orientation detected) also tune "
-                                   "the girth deviation of the back neck and of the side neck points.")
+                                   "the girth deviation of the back neck and of the side neck points, and whether the "
+                                   "axillae sit at the armpit's crease (armscye.axilla_notch_fraction).")
     p.add_argument("inputs", nargs="+",
                    help="landmark JSON files or folders of them, or scans or a folder of them "
                         "(ID: the file's stem)")

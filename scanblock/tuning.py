@@ -3,9 +3,10 @@ files or scans and reference heights (your measurers' or a survey's).
 
 Landmark files give offsets only.  Scans are landmarked here, and their back
 and side neck points are also found with every girth deviation of
-``CalibrationParams.deviation_grid``, so the profile can set the deviation
-that fits your reference (as the study did for its thin group) where that
-predicts better than offsets alone."""
+``CalibrationParams.deviation_grid``, and their axillae at every armpit
+crease fraction of ``CalibrationParams.notch_grid``, so the profile can set
+the value that fits your reference (as the study did for its thin group)
+where that predicts better than offsets alone."""
 
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from landmarks.calibrate import (CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
+from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
                                  scan_variants, tunable_points, tuned_sets)
 from landmarks.params import NeckParams
 from landmarks.results import LANDMARK_IDS
@@ -114,20 +115,30 @@ def reference_samples(reference: str | os.PathLike, scans: list[Path], files: li
         if key is None or key in seen:
             continue
         res = find_landmarks(prepare_scan(f), profile="none")
-        z = {k: float(l.position[2]) for k, l in res.landmarks.items() if l.found}
-        refz = {k: v for k, v in height_row(canonical_points(ref, key, scan=res.scan)).items() if k in LANDMARK_IDS}
-        samples.append(Sample(key, dict(res.factors.groups), z, refz, scan_variants(res, params)))
+        found = {k: l.position for k, l in res.landmarks.items() if l.found}
+        pts = canonical_points(ref, key, scan=res.scan)
+        samples.append(_point_sample(key, dict(res.factors.groups), found, pts, scan_variants(res, params)))
         seen.add(key)
     for f, d in jsons:
         key = next((k for k in map(ref.key_for, landmark_json_names(f, d)) if k is not None), None)
         if key is None or key in seen:
             continue
-        z = {k: float(v["uncorrected_canonical_mm"][2]) for k, v in d.get("details", {}).items()
-             if v.get("uncorrected_canonical_mm") is not None}
-        refz = {k: v for k, v in height_row(json_canonical_points(ref, key, f, d)).items() if k in LANDMARK_IDS}
-        samples.append(Sample(key, dict(d.get("shape", {}).get("groups", {})), z, refz))
+        found = {k: v["uncorrected_canonical_mm"] for k, v in d.get("details", {}).items()
+                 if v.get("uncorrected_canonical_mm") is not None}
+        pts = json_canonical_points(ref, key, f, d)
+        samples.append(_point_sample(key, dict(d.get("shape", {}).get("groups", {})), found, pts))
         seen.add(key)
     return samples
+
+
+def _point_sample(key: str, groups: dict, found: dict, ref_points: dict, variants: dict | None = None) -> Sample:
+    """A sample against reference points: the heights, and the horizontal
+    positions the horizontal offsets are fitted from (canonical mm)."""
+    z = {k: float(p[2]) for k, p in found.items()}
+    refz = {k: v for k, v in height_row(ref_points).items() if k in LANDMARK_IDS}
+    ref_xy = {k: (float(p[0]), float(p[1])) for k, p in ref_points.items() if k in LANDMARK_IDS}
+    xy = {k: (float(p[0]), float(p[1])) for k, p in found.items()}
+    return Sample(key, groups, z, refz, variants or {}, xy, ref_xy)
 
 
 def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike, out: str | os.PathLike,
@@ -179,19 +190,7 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
     prof = calibrate(samples, cols, params, name or Path(out).stem,
                      description or f"calibrated on {len(samples)} subjects against {Path(reference).name}")
     write_text(out, profile_to_toml(prof))
-    found_with = f"{NeckParams().girth_deviation:.0%}"
-    par = [r for r in prof.rules if r.parameter is not None]
-    if par:
-        tuned = "; ".join(f"{r.parameter} = {r.value:g} ({', '.join(r.landmarks)})" for r in par)
-        kept = [x for x in tuned_sets("neck.girth_deviation", params)
-                if set(x) & set(cols) and all(r.landmarks != x for r in par)]
-        tuned += "".join(f"; {', '.join(x)}: kept the {found_with} they were found with" for x in kept)
-    elif not all(s.variants for s in samples):
-        tuned = "none (the girth deviation is tuned only when every input is a scan)"
-    elif not set(tunable_points("neck.girth_deviation")) & set(cols):
-        tuned = "none (the reference has no back or side neck heights to tune the girth deviation on)"
-    else:
-        tuned = f"none (no girth deviation predicts better than the {found_with} the points were found with)"
+    tuned = _tuned_text(prof, params, samples, cols)
     lines = [f"# Calibration profile {prof.name!r} ({len(samples)} subjects)", "",
              f"Parameters set: {tuned}", "",
              "| landmark | n | mean dif before | SD before | rules | mean dif after | SD after |",
@@ -202,9 +201,42 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
             continue
         d0 = np.array([s.measured[lid] - s.reference[lid] for s in rows])
         d1 = np.array([apply_heights(prof, s.groups, s.measured, s.variants)[lid] - s.reference[lid] for s in rows])
-        rules = ", ".join(f"{r.factor}={r.group} {r.offset_mm[2]:+.1f}" if r.offset_mm is not None
-                          else f"{r.parameter} = {r.value:g}" for r in prof.rules if lid in r.landmarks)
+        rules = ", ".join(_rule_text(r) for r in prof.rules if lid in r.landmarks)
         sd = (lambda x: f"{np.std(x, ddof=1):.1f}" if len(x) > 1 else "-")
         lines.append(f"| {lid} | {len(rows)} | {d0.mean():+.1f} | {sd(d0)} | {rules or 'none'} | "
                      f"{d1.mean():+.1f} | {sd(d1)} |")
     return "\n".join(lines) + "\n"
+
+
+def _found_with(par: str) -> str:
+    """What the points a tunable parameter moves were found with, in words."""
+    if par == "neck.girth_deviation":
+        return f"the {NeckParams().girth_deviation:.0%}"
+    return "the lowest point of the armscye curve"  # armscye.axilla_notch_fraction = 0
+
+
+def _tuned_text(prof, params: CalibrationParams, samples: list[Sample], cols: list[str]) -> str:
+    """The report's line on the method parameters the profile sets."""
+    par = [r for r in prof.rules if r.parameter is not None]
+    parts = [f"{r.parameter} = {r.value:g} ({', '.join(r.landmarks)})" for r in par]
+    for name in TUNABLE:
+        if not any(r.parameter == name for r in par):
+            continue
+        parts += [f"{', '.join(x)}: kept {_found_with(name)} they were found with" for x in tuned_sets(name, params)
+                  if set(x) & set(cols) and all(r.landmarks != x for r in par)]
+    if parts:
+        return "; ".join(parts)
+    if not all(s.variants for s in samples):
+        return "none (method parameters are tuned only when every input is a scan)"
+    if not any(set(tunable_points(name)) & set(cols) for name in TUNABLE):
+        return "none (the reference has no heights of the points a method parameter moves)"
+    return "none (no value of a tunable method parameter predicts better than the one the points were found with)"
+
+
+def _rule_text(r) -> str:
+    """A profile rule as the report's rules column shows it."""
+    if r.offset_mm is None:
+        return f"{r.parameter} = {r.value:g}"
+    if r.offset_mm[0] == 0.0 and r.offset_mm[1] == 0.0:
+        return f"{r.factor}={r.group} {r.offset_mm[2]:+.1f}"
+    return f"{r.factor}={r.group} x {r.offset_mm[0]:+.1f}, y {r.offset_mm[1]:+.1f}"

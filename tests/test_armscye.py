@@ -459,3 +459,84 @@ def test_the_arm_torso_notch_is_measured_where_the_arm_presses_the_chest():
     assert contact_notch(_ContactStack(False), CONTACT_AX, "left", p) < 1.0  # a torso alone has no notch
     # the right side's band holds no junction
     assert contact_notch(_ContactStack(True), CONTACT_AX * [-1, 1, 1], "right", p) < 1.0
+
+
+# --- the armpit's crease: where the notches shallow going up --------------------
+
+
+def _notch_depth(c: float, big: float = 120.0, small: float = 45.0) -> float:
+    """Depth of the junction of two circles (centres ``c`` apart) inside their hull."""
+    x_j = (c**2 + big**2 - small**2) / (2 * c)
+    y_j = np.sqrt(big**2 - x_j**2)
+    sin_a = (big - small) / c
+    return float(big - np.array([x_j, y_j]) @ np.array([sin_a, np.sqrt(1 - sin_a**2)]))
+
+
+class _CreaseStack:
+    """Stand-in stack: horizontal sections every 2 mm above the temporary
+    axilla whose torso loop is a torso circle (radius 120) merged with an arm
+    circle (radius 45) whose centre moves in from x = 160 at the temporary
+    axilla by 0.5 mm per mm of height: the arm merges into the shoulder."""
+
+    def __init__(self):
+        from shapely.geometry import Point
+
+        from surfacing.sections import Loop
+
+        self.heights = np.arange(CONTACT_AX[2] + 2.0, CONTACT_AX[2] + 260.0, 2.0)
+        self.stack = []
+        for z in self.heights:
+            shape = Point(0.0, 0.0).buffer(120.0, 512)
+            if _CreaseStack.centre(z) > 75.0:  # the arm circle inside the torso's beyond that
+                shape = shape.union(Point(_CreaseStack.centre(z), 0.0).buffer(45.0, 256))
+            torso = Loop(np.asarray(shape.exterior.coords)[:-1], label="torso")
+            self.stack.append(type("S", (), {"loops": [torso], "torso": torso})())
+
+    @staticmethod
+    def centre(z: float) -> float:
+        return 160.0 - 0.5 * (z - CONTACT_AX[2])
+
+
+def test_the_crease_is_where_the_notches_shallow_to_the_fraction():
+    from scipy.optimize import brentq
+
+    from landmarks.armpit import notch_axilla, notch_profile
+
+    p = ArmscyeParams()
+    body = _CreaseStack()
+    rows = notch_profile(body, CONTACT_AX, "left", p)
+    assert len(rows) == np.sum(body.heights <= CONTACT_AX[2] + p.notch_search_mm)  # the search's end
+    # the notches are deepest just above the temporary axilla: the fraction is of that depth
+    deepest = _notch_depth(_CreaseStack.centre(body.heights[0]))
+    for fraction in (0.3, 0.5):
+        want = brentq(lambda z: _notch_depth(_CreaseStack.centre(z)) - fraction * deepest,
+                      CONTACT_AX[2] + 2.0, CONTACT_AX[2] + 160.0)
+        got = notch_axilla(rows, CONTACT_AX, p, fraction)
+        assert got[2] == pytest.approx(want, abs=1.5)
+        assert abs(got[1]) < 1.0  # halfway between the front and back notches
+        c = _CreaseStack.centre(want)
+        assert got[0] == pytest.approx((c**2 + 120.0**2 - 45.0**2) / (2 * c), abs=2.0)
+    # notches that never shallow so far within the search: none
+    assert notch_axilla(rows[:10], CONTACT_AX, p, 0.3) is None
+
+
+def test_a_profile_can_raise_the_axillae_to_the_crease(landmark_results):
+    """The parameter rule of a calibrated profile (as the sizestream one's)
+    moves each axilla to the crease height that axilla_notch_fraction finds."""
+    from landmarks import find_landmarks
+    from landmarks.corrections import CorrectionRule, Profile
+    from landmarks.params import LandmarkParams
+
+    res = landmark_results["female_average"]
+    prof = Profile("t", "", (CorrectionRule("all", "all", ("axilla_left", "axilla_right"), None,
+                                            "armscye.axilla_notch_fraction", 0.3),))
+    direct = find_landmarks(res.scan, LandmarkParams().with_overrides({"armscye.axilla_notch_fraction": 0.3}))
+    ruled = find_landmarks(res.scan, profile=prof)
+    for side in ("left", "right"):
+        k = f"axilla_{side}"
+        assert direct.landmarks[k].method.startswith("armpit crease")
+        assert direct.landmarks[k].position[2] > res.landmarks[k].position[2] + 5.0
+        assert ruled.landmarks[k].position[2] == pytest.approx(direct.landmarks[k].position[2], abs=1e-6)
+        assert ruled.landmarks[k].uncorrected == pytest.approx(res.landmarks[k].position)
+    with pytest.raises(ParameterError):
+        ArmscyeParams(axilla_notch_fraction=1.0)

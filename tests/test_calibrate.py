@@ -264,3 +264,43 @@ def test_calibration_learns_offsets_for_arms_held_close():
     assert calibrate(samples, params=CalibrationParams(groupings=("arms",))).rules
     with pytest.raises(ParameterError):
         CalibrationParams(groupings=("all", "posture"))
+
+
+def _point_samples(seed=3):
+    """Samples with reference points: the side waist found 15 mm in front of
+    the reference (-y) on every body, the bust 6 mm further out (+x) on the
+    heavy ones only, the shoulder where the reference is."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(18):
+        bmi = ("normal", "obese")[i % 2]
+        ref = {k: (float(rng.normal(100, 30)), float(rng.normal(0, 20)), float(rng.normal(1100, 30)))
+               for k in ("side_waist_left", "bust_left", "shoulder_left")}
+        shift = {"side_waist_left": (0.0, -15.0), "bust_left": (6.0 if bmi == "obese" else 0.0, 0.0),
+                 "shoulder_left": (0.0, 0.0)}
+        meas = {k: (p[0] + shift[k][0] + rng.normal(0, 1.0), p[1] + shift[k][1] + rng.normal(0, 1.0), p[2])
+                for k, p in ref.items()}
+        out.append(Sample(f"p{i}", {"bmi": bmi}, {k: p[2] for k, p in meas.items()}, {k: p[2] for k, p in ref.items()},
+                          {}, {k: p[:2] for k, p in meas.items()}, {k: p[:2] for k, p in ref.items()}))
+    return out
+
+
+def test_horizontal_offsets_are_fitted_from_reference_points():
+    from landmarks.calibrate import horizontal_offsets
+
+    samples = _point_samples()
+    prof = calibrate(samples)
+    hz = {(r.landmarks[0], r.factor, r.group): r.offset_mm for r in prof.rules
+          if r.offset_mm is not None and (r.offset_mm[0] or r.offset_mm[1])}
+    assert hz[("side_waist_left", "all", "all")] == pytest.approx((0.0, 15.0, 0.0), abs=0.8)
+    assert hz[("bust_left", "bmi", "obese")] == pytest.approx((-6.0, 0.0, 0.0), abs=0.8)
+    assert ("bust_left", "bmi", "normal") not in hz and not [k for k in hz if k[0] == "shoulder_left"]
+    for s in _point_samples(4):  # held out: the offsets remove the differences
+        off = horizontal_offsets(prof, s.groups)
+        for k in ("side_waist_left", "bust_left"):
+            got = np.add(s.measured_xy[k], off.get(k, (0.0, 0.0)))
+            assert np.linalg.norm(got - np.asarray(s.reference_xy[k])) < 4.0
+    # heights alone (a CSV reference), or horizontal offsets switched off: none
+    heights = [Sample(s.name, s.groups, s.measured, s.reference) for s in samples]
+    for p in (calibrate(heights), calibrate(samples, params=CalibrationParams(horizontal=False))):
+        assert all(r.offset_mm is None or r.offset_mm[:2] == (0.0, 0.0) for r in p.rules)

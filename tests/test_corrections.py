@@ -140,15 +140,41 @@ def test_placement_parameters_are_checked():
     assert LandmarkParams().with_overrides({"correction.onto_surface": False}).correction.onto_surface is False
 
 
-def test_the_sizestream_profile_lifts_the_axilla_by_its_bmi_offset(landmark_results):
-    from landmarks.corrections import active_rules, apply_offsets, builtin_profiles, load_profile
+def test_the_sizestream_profile_raises_the_axilla_to_the_crease_and_moves_side_points_back(landmark_results):
+    from landmarks.armpit import notch_axilla, notch_profile
+    from landmarks.armscye import temporary_axilla
+    from landmarks.corrections import builtin_profiles, load_profile
 
     assert "sizestream" in builtin_profiles()
     prof = load_profile("sizestream")
     base = landmark_results["female_average"]
     assert base.factors.groups["bmi"] == "normal"
-    rules = active_rules(prof, base.factors)
-    lm, done = apply_offsets(dict(base.landmarks), rules)
-    # Size Stream's armpit lies 44 mm above the study's axilla on normal-BMI bodies
-    lift = lm["axilla_left"].position[2] - base.landmarks["axilla_left"].position[2]
-    assert 40.0 < lift < 50.0 and any(c.landmark == "axilla_left" for c in done)
+    res = find_landmarks(base.scan, profile=prof)
+    p = base.params.armscye
+    for side in ("left", "right"):
+        # the axilla: the crease height of its 0.3 notch fraction, plus its small offsets
+        ax0 = temporary_axilla(base.body, side, p)
+        crease = notch_axilla(notch_profile(base.body, ax0, side, p), ax0, p, 0.3)
+        k = f"axilla_{side}"
+        offs = np.sum([r.offset_mm for r in prof.rules if k in r.landmarks and r.offset_mm is not None
+                       and r.applies(base.factors.groups)], axis=0)
+        # the whole crease point, between the folds inside the body: not put on the surface
+        assert res.landmarks[k].position == pytest.approx(tuple(crease + offs), abs=1e-6)
+        assert offs[0] == offs[1] == 0.0
+        assert res.landmarks[k].position[2] > base.landmarks[k].position[2] + 10.0
+        # Size Stream's side waist lies further back (+y) than the study's half depth
+        sw = f"side_waist_{side}"
+        assert res.landmarks[sw].position[1] > base.landmarks[sw].position[1] + 4.0
+    assert _off_surface(base.scan, [res.landmarks[f"side_waist_{s}"].position for s in ("left", "right")]).max() < 1.5
+
+
+def test_a_horizontal_offset_slides_a_point_along_the_surface(average):
+    # 15 mm back from the side waist: along the side of the waist, where the
+    # surface curves in toward the back, so the point ends up inside it
+    prof = Profile("back", "", (CorrectionRule("all", "all", ("side_waist_left",), (0.0, 15.0, 0.0)),))
+    res = find_landmarks(average, profile=prof)
+    sw = res.landmarks["side_waist_left"]
+    moved = np.subtract(sw.position, sw.uncorrected)
+    assert moved[2] == pytest.approx(0.0, abs=1e-9) and 8.0 < moved[1] < 16.0
+    assert _off_surface(average, [sw.position])[0] < 1.5
+    assert [c.group for c in res.corrections if c.landmark == "side_waist_left"] == ["all=all", "surface"]
