@@ -28,6 +28,11 @@ class ScanParams(Params):
             which the crotch (lowest torso point between the legs) is sought, mm.
         crotch_range: (from, to) fractions of stature searched for the crotch.
         crotch_normal_z: a crotch face's unit normal points down by at least this.
+        crotch_min_faces, crotch_cluster_mm: the crotch is a surface, not a
+            stray face: the lowest face (point) that qualifies with at least
+            the first number of qualifying ones within the second distance
+            above it (a noisy face on the belly, with the crotch in a scanner
+            hole, does not).
         crotch_fallback: crotch height as a fraction of stature when none is found.
         check_person: reject geometry that is not a standing person.
         reconstruct: how a point cloud is meshed before it is sectioned.
@@ -38,6 +43,8 @@ class ScanParams(Params):
     crotch_band_mm: float = param(15.0, gt=0.0, le=300.0)
     crotch_range: tuple[float, float] = span((0.30, 0.62), ge=0.0, le=1.0)
     crotch_normal_z: float = param(0.5, ge=0.0, le=1.0)
+    crotch_min_faces: int = param(5, ge=1, le=1000)
+    crotch_cluster_mm: float = param(10.0, ge=0.0, le=200.0)
     crotch_fallback: float = param(0.47, gt=0.0, lt=1.0)
     check_person: bool = param(True)
     reconstruct: ReconstructParams = nested(ReconstructParams)
@@ -87,8 +94,9 @@ class Scan:
     def crotch_height(self) -> float:
         """Height of the crotch, mm: the lowest downward-facing surface near the
         mid-sagittal plane within ``crotch_range`` of stature (thighs that touch
-        face sideways there, so they are not taken for the crotch).  Point
-        clouds, having no normals, use the lowest point."""
+        face sideways there, so they are not taken for the crotch), at least
+        ``crotch_min_faces`` faces of it.  Point clouds, having no normals,
+        use the points whose neighbours lie in a horizontal plane."""
         v = self.vertices
         lo, hi = self.params.crotch_range
         band = self.params.crotch_band_mm
@@ -107,9 +115,13 @@ class Scan:
             flat[np.flatnonzero(sel)] = _horizontal_points(v, np.flatnonzero(sel),
                                                            self.params.crotch_normal_z)
         sel &= flat
-        if not sel.any():
+        zs = np.sort(z[sel])
+        # the number of qualifying faces from each one to crotch_cluster_mm above it
+        n = np.searchsorted(zs, zs + self.params.crotch_cluster_mm, side="right") - np.arange(len(zs))
+        ok = np.flatnonzero(n >= self.params.crotch_min_faces)
+        if not len(ok):
             return self.params.crotch_fallback * self.stature
-        return float(z[sel].min())
+        return float(zs[ok[0]])
 
 
 def _horizontal_points(points: np.ndarray, idx: np.ndarray, normal_z: float,

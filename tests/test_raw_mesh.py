@@ -67,3 +67,32 @@ def test_no_landmark_on_the_wrong_side(raw_result):
             assert p[0] > 0 and lm[k[:-5] + "_right"][0] < 0, k
     assert lm["back_waist"][1] > lm["front_waist"][1] + 150.0  # the back waist on the back
     assert lm["back_neck"][1] > lm["front_neck"][1]
+
+
+def test_the_crotch_is_not_a_stray_face_when_a_hole_takes_it(average_path, landmark_results, tmp_path):
+    # a scanner hole takes the crotch, and one noisy face on the belly faces
+    # down: that face is no crotch, the crotch is then the stature fraction
+    from surfacing import prepare_scan
+
+    clean = landmark_results["female_average"].scan
+    m = trimesh.load(average_path, process=False)
+    v, f = np.asarray(m.vertices, dtype=float), np.asarray(m.faces)
+    cv = clean.frame.to_canonical(v)
+    c = cv[f].mean(axis=1)
+    hole = (np.abs(c[:, 0]) < 60.0) & (np.abs(c[:, 2] - clean.crotch_height) < 80.0)
+    # a flap on the front of the belly, hinged on a mesh edge there, facing down
+    z = clean.crotch_height + 250.0
+    front = np.flatnonzero((np.abs(c[:, 0]) < 10.0) & (np.abs(c[:, 2] - z) < 10.0) & (c[:, 1] < 0))
+    a, b = f[front[np.argmin(c[front, 1])]][:2]
+    tip = 0.5 * (cv[a] + cv[b]) + [0.0, 6.0, 0.0]
+    tip[2] = 0.5 * (cv[a, 2] + cv[b, 2])
+    flap = np.array([a, b, len(v)])
+    if np.cross(cv[b] - cv[a], tip - cv[a])[2] > 0:  # wind it to face down
+        flap = flap[[1, 0, 2]]
+    v2 = np.vstack([v, clean.frame.to_scan(tip[None])])
+    f2 = np.vstack([f[~hole], flap])
+    path = tmp_path / "holed.ply"
+    trimesh.Trimesh(v2, f2, process=False).export(path)
+    scan = prepare_scan(path)
+    assert scan.crotch_height < z - 100.0, scan.crotch_height
+    assert abs(scan.crotch_height - clean.crotch_height) < 60.0, (scan.crotch_height, clean.crotch_height)
