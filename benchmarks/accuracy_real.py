@@ -63,11 +63,11 @@ def _init(ref_path: str, subjects: list[str]) -> None:
         pass
 
 
-def process(args: tuple[str, str, str, str, bool]) -> dict:
+def process(args: tuple[str, str, str, str, bool, dict]) -> dict:
     """One scan: landmarks, reference points in the canonical frame (with
     ``sweep``, also the heights calibration chooses parameter values from); never raises."""
-    path, key, profile, meshes, sweep = args
-    from landmarks import find_landmarks
+    path, key, profile, meshes, sweep, overrides = args
+    from landmarks import LandmarkParams, find_landmarks
     from scanblock.reference_frame import canonical_points
     from surfacing import ScanblockError, ScanParams, prepare_scan
 
@@ -83,7 +83,7 @@ def process(args: tuple[str, str, str, str, bool]) -> dict:
         except ScanblockError as exc:
             rec["reference_error"] = str(exc)
             rec["reference"] = {}
-        res = find_landmarks(scan, profile=profile)
+        res = find_landmarks(scan, LandmarkParams().with_overrides(overrides), profile=profile)
         rec["status"] = "ok"
         rec["landmarks"] = {k: list(l.position) for k, l in res.landmarks.items() if l.found}
         rec["missing"] = {k: l.missing_reason for k, l in res.landmarks.items() if not l.found}
@@ -112,7 +112,7 @@ def process(args: tuple[str, str, str, str, bool]) -> dict:
 
 
 def run(scans: list[Path], reference: str, profile: str, workers: int, meshes: str = ReconstructParams().meshes,
-        sweep: bool = False) -> list[dict]:
+        sweep: bool = False, overrides: dict | None = None) -> list[dict]:
     from scanblock.reference import read_reference, subject_id
 
     subjects = sorted({subject_id(p.name) for p in scans})
@@ -123,7 +123,7 @@ def run(scans: list[Path], reference: str, profile: str, workers: int, meshes: s
         if key is None:
             records.append({"scan": p.name, "key": None, "status": "no reference"})
         else:
-            jobs.append((str(p), key, profile, meshes, sweep))
+            jobs.append((str(p), key, profile, meshes, sweep, dict(overrides or {})))
     t0 = time.perf_counter()
     if workers <= 1:
         _init(reference, subjects)
@@ -328,6 +328,8 @@ def main() -> None:
     ap.add_argument("--meshes", default=ReconstructParams().meshes, choices=MESH_MODES,
                     help="which scanner meshes are meshed again from their vertices "
                          "(surfacing.ReconstructParams.meshes; default %(default)s)")
+    ap.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
+                    help="a method parameter (repeatable), recorded with the records")
     ap.add_argument("--records", help="report the records.json of an earlier run instead of running again")
     args = ap.parse_args()
     from surfacing import ScanblockError
@@ -346,7 +348,12 @@ def main() -> None:
     if args.limit:
         scans = scans[:args.limit]
     try:
-        records = run(scans, args.reference, args.profile, args.workers, args.meshes, args.sweep)
+        from landmarks import LandmarkParams
+        from landmarks.paramfile import parse_assignments
+
+        overrides = parse_assignments(args.set)
+        LandmarkParams().with_overrides(overrides)  # a bad name or value fails before any scan
+        records = run(scans, args.reference, args.profile, args.workers, args.meshes, args.sweep, overrides)
     except ScanblockError as exc:
         raise SystemExit(f"accuracy_real: {exc}") from None
     md = report(records, args.reference, args.profile, per_scan=not args.aggregate)
@@ -362,7 +369,7 @@ def main() -> None:
             (out / "accuracy_real.md").write_text(md)
             rec_path = out / "records.json"
         rec_path.write_text(json.dumps({"reference": str(args.reference), "profile": args.profile,
-                                        "records": records}, indent=1))
+                                        "parameters": overrides, "records": records}, indent=1))
         print(f"wrote {out} and {rec_path}", file=sys.stderr)
 
 

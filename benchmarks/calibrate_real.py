@@ -81,6 +81,14 @@ def cross_validated(records: list[dict]) -> tuple[list[dict], dict[str, int]]:
     return out, chosen
 
 
+def _typed(overrides: dict) -> dict:
+    """``--set`` strings of the records as the parameters' own types."""
+    from landmarks import LandmarkParams
+
+    p = LandmarkParams().with_overrides(overrides)
+    return {k: getattr(getattr(p, k.split(".", 1)[0]), k.split(".", 1)[1]) for k in overrides}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--records", required=True, help="records.json of accuracy_real.py --profile none --sweep")
@@ -105,7 +113,7 @@ def main() -> None:
     if args.profile_out:
         from landmarks.calibrate import calibrate, profile_to_toml
 
-        prof = calibrate(samples_of(records), name=args.name)
+        prof = calibrate(samples_of(records), name=args.name, parameters=_typed(d.get("parameters") or {}))
         Path(args.profile_out).write_text(profile_to_toml(prof))
 
 

@@ -210,7 +210,7 @@ def _loo_error(d: np.ndarray, g: np.ndarray, p: CalibrationParams) -> float:
 
 def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
               params: CalibrationParams = CalibrationParams(), name: str = "calibrated",
-              description: str = "") -> Profile:
+              description: str = "", parameters: dict | None = None) -> Profile:
     """A correction profile from bodies with reference heights.
 
     Args:
@@ -218,6 +218,8 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         landmarks: landmark IDs to calibrate (default: every one with data).
         params: thresholds.
         name, description: of the profile.
+        parameters: the method parameters ("group.name" -> value) the
+            samples' landmarks were found with, kept in the profile.
 
     Returns:
         The profile: first a parameter rule for each point set of a
@@ -264,7 +266,7 @@ def calibrate(samples: list[Sample], landmarks: list[str] | None = None,
         whole = any(r.parameter in WHOLE_POINT_PARAMETERS and lid in r.landmarks for r in rules)
         if params.horizontal and not whole:  # a point found again whole is not where measured_xy says
             rules += _horizontal_rules(samples, lid, params)
-    return Profile(name, description, tuple(rules))
+    return Profile(name, description, tuple(rules), tuple(sorted((parameters or {}).items())))
 
 
 def _horizontal_rules(samples: list[Sample], lid: str, params: CalibrationParams) -> list[CorrectionRule]:
@@ -370,7 +372,11 @@ def profile_to_toml(profile: Profile) -> str:
         else:
             rule.update(parameter=str(r.parameter), value=float(r.value))
         rules.append(rule)
-    return toml_text({"name": profile.name, "description": profile.description, "correction": rules})
+    data: dict[str, object] = {"name": profile.name, "description": profile.description}
+    if profile.parameters:
+        data["parameters"] = dict(profile.parameters)
+    data["correction"] = rules
+    return toml_text(data)
 
 
 def apply_heights(profile: Profile, groups: dict, measured: dict, variants: dict | None = None) -> dict:

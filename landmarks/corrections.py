@@ -65,11 +65,21 @@ class CorrectionRule:
 
 @dataclass(frozen=True)
 class Profile:
-    """A named calibration profile."""
+    """A named calibration profile.
+
+    Attributes:
+        name, description: of the profile.
+        rules: its corrections.
+        parameters: method parameters ("group.name", value) the landmarks are
+            found with before the rules apply: the ones the profile was
+            calibrated with (a scanner's definition of a point, e.g. its
+            side waist at the widest point).
+    """
 
     name: str
     description: str
     rules: tuple[CorrectionRule, ...]
+    parameters: tuple[tuple[str, object], ...] = ()
 
 
 def builtin_profiles() -> list[str]:
@@ -111,7 +121,19 @@ def load_profile(name_or_path: str) -> Profile:
             raise ParameterError(f"{where}: correction {i + 1}: give either offset_mm or parameter and value")
         rules.append(CorrectionRule(factor, group, lms, None if off is None else tuple(float(x) for x in off),
                                     r.get("parameter"), None if "value" not in r else float(r["value"])))
-    return Profile(str(data.get("name", Path(where).stem)), str(data.get("description", "")), tuple(rules))
+    pars = data.get("parameters", {})
+    if not isinstance(pars, dict):
+        raise ParameterError(f"{where}: [parameters] must be a table of group.name = value")
+    try:
+        from .params import LandmarkParams
+
+        LandmarkParams().with_overrides(dict(pars))
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: [parameters]: {exc}") from exc
+    flat = {f"{k}.{k2}": v2 for k, v in pars.items() if isinstance(v, dict) for k2, v2 in v.items()}
+    flat.update({str(k): v for k, v in pars.items() if not isinstance(v, dict)})
+    return Profile(str(data.get("name", Path(where).stem)), str(data.get("description", "")), tuple(rules),
+                   tuple(sorted((k, tuple(v) if isinstance(v, list) else v) for k, v in flat.items())))
 
 
 def active_rules(profile: Profile, factors: ShapeFactors) -> list[CorrectionRule]:

@@ -91,7 +91,8 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     Args:
         scan: a canonical scan (:func:`surfacing.prepare_scan`).
         params: the method's parameters.
-        profile: correction profile name ("none", "study", "anny") or a :class:`Profile`.
+        profile: correction profile name ("none", "study", "anny", "sizestream")
+            or a :class:`Profile`; its parameters, if any, override ``params``.
         weight_kg: the subject's weight for the BMI; else estimated from volume.
         sections, fit: sectioning and fitting parameters (the stack spacing
             comes from ``params.stack``).
@@ -100,6 +101,8 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         Every landmark ID of :data:`LANDMARK_IDS`, found or missing with a reason.
     """
     prof = load_profile(profile) if isinstance(profile, str) else profile
+    if prof.parameters:  # the parameters the profile was calibrated with
+        params = params.with_overrides(dict(prof.parameters))
     t = {"start": time.perf_counter()}
     body = Body(scan, replace(sections, spacing_mm=params.stack.spacing_mm), fit)
     lm: dict[str, Landmark] = {}

@@ -58,6 +58,10 @@ class WaistParams(Params, group="waist"):
             (``profile_median_sections`` of them) is left out of the profile
             (a bridge across a scanner hole), mm.
         profile_median_sections: the running median's width, sections.
+        side_points: "half_depth": the side waist points are where the waist
+            section crosses half the depth between front and back waist points
+            (the study's); "widest": its outermost points on either side (a
+            scanner's side waist, as Size Stream's).
     """
 
     range_margin_mm: float = param(40.0, ge=0.0, le=300.0)
@@ -69,6 +73,7 @@ class WaistParams(Params, group="waist"):
     min_sections: int = param(8, ge=4, le=200)
     profile_outlier_mm: float = param(20.0, gt=0.0, le=1000.0)
     profile_median_sections: int = param(31, ge=3, le=201)
+    side_points: str = param("half_depth", choices=("half_depth", "widest"))
 
 
 @dataclass(frozen=True)

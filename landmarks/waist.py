@@ -54,6 +54,13 @@ def waist_at(body: Body, z: float, p: WaistParams) -> tuple[dict[str, Landmark],
         why = "the waist section at the back waist height does not cross the mid-sagittal plane"
         return {k: Landmark.missing(k, why) for k in ("front_waist", "side_waist_left", "side_waist_right")}, c
     out["front_waist"] = Landmark.at("front_waist", front, "waist section on the mid-sagittal plane, front")
+    if p.side_points == "widest":
+        for side, sgn in (("left", 1.0), ("right", -1.0)):
+            lid = f"side_waist_{side}"
+            # horizontal plane: local (u, v) = world (x, y)
+            pt = c.points3d(np.atleast_1d(c.curve.extreme_param((sgn, 0.0))))[0]
+            out[lid] = Landmark.at(lid, pt, "outermost point of the waist section")
+        return out, c
     y_mid = 0.5 * (front[1] + back[1])
     for side, pt in zip(("left", "right"), side_points(c, y_mid, p.midline_x_mm)):
         lid = f"side_waist_{side}"

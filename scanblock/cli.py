@@ -153,6 +153,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="comma-separated groupings the offsets may follow (default: the study's factors, "
                         "all,bmi,neck,shoulder,upper_body); add 'arms' (arms close to / apart from the body, "
                         "not a study factor) for scans whose arm posture varies")
+    p.add_argument("--set", action="append", default=[], metavar="GROUP.NAME=VALUE",
+                   help="a method parameter the scans are landmarked with, kept in the profile (repeatable; "
+                        "e.g. waist.side_points=widest for a scanner whose side waist is the widest point)")
     p.add_argument("--tune-together", action="store_true",
                    help="one girth deviation for the back and side neck points, as the study's thin-group 11 %% "
                         "(default: one for the back neck point, one for the two side neck points)")
@@ -342,10 +345,22 @@ def _cmd_calibrate(args) -> int:
     md = run_calibrate(args.inputs, args.reference, args.out, args.id_column, args.units, args.name,
                        CalibrationParams(min_group_n=args.min_group, max_p=args.max_p, tune_together=args.tune_together,
                                          **({} if args.groupings is None else
-                                            {"groupings": tuple(g.strip() for g in args.groupings.split(",") if g.strip())})))
+                                            {"groupings": tuple(g.strip() for g in args.groupings.split(",") if g.strip())})),
+                       overrides=_method_overrides(args.set))
     print(md, end="")
     print(f"wrote {args.out}")
     return 0
+
+
+def _method_overrides(items: list[str]) -> dict:
+    """``--set`` assignments as method parameters, typed and range-checked
+    (an unknown name or a value out of range fails in one line)."""
+    from landmarks.paramfile import parse_assignments
+    from landmarks.params import LandmarkParams
+
+    raw = parse_assignments(items)
+    p = LandmarkParams().with_overrides(raw)
+    return {k: getattr(getattr(p, k.split(".", 1)[0]), k.split(".", 1)[1]) for k in raw}
 
 
 def _cmd_info(args) -> int:

@@ -18,7 +18,7 @@ import numpy as np
 
 from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
                                  scan_variants, tunable_points, tuned_sets)
-from landmarks.params import NeckParams
+from landmarks.params import LandmarkParams, NeckParams
 from landmarks.results import LANDMARK_IDS
 from landmarks import find_landmarks
 from surfacing import ParameterError, ScanNotFoundError, prepare_scan
@@ -65,7 +65,8 @@ def calibration_inputs(inputs: list[str | os.PathLike]) -> tuple[list[Path], lis
     return scans, files
 
 
-def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample | None:
+def scan_sample(path: Path, ids: set[str], params: CalibrationParams,
+                method: LandmarkParams = LandmarkParams()) -> Sample | None:
     """A scan's uncorrected heights, groups and girth-deviation variants (None
     when its stem is no reference ID).  The scan is landmarked as
     ``scanblock landmarks`` does with its defaults: units, up and facing
@@ -73,7 +74,7 @@ def scan_sample(path: Path, ids: set[str], params: CalibrationParams) -> Sample 
 
     if path.stem not in ids:
         return None
-    res = find_landmarks(prepare_scan(path), profile="none")
+    res = find_landmarks(prepare_scan(path), method, profile="none")
     z = {k: float(l.position[2]) for k, l in res.landmarks.items() if l.found}
     return Sample(path.stem, dict(res.factors.groups), z, {}, scan_variants(res, params))
 
@@ -98,7 +99,7 @@ def read_sample(path: Path, ids: set[str]) -> Sample | None:
 
 
 def reference_samples(reference: str | os.PathLike, scans: list[Path], files: list[Path],
-                      params: CalibrationParams) -> list[Sample]:
+                      params: CalibrationParams, method: LandmarkParams = LandmarkParams()) -> list[Sample]:
     """Samples against a Size Stream export or a CAESAR .lnd file
     (:mod:`scanblock.reference`): each subject's reference points are mapped
     through the frame of its own scan (a scan given: the frame detected when it
@@ -114,7 +115,7 @@ def reference_samples(reference: str | os.PathLike, scans: list[Path], files: li
         key = ref.key_for(f.name)
         if key is None or key in seen:
             continue
-        res = find_landmarks(prepare_scan(f), profile="none")
+        res = find_landmarks(prepare_scan(f), method, profile="none")
         found = {k: l.position for k, l in res.landmarks.items() if l.found}
         pts = canonical_points(ref, key, scan=res.scan)
         samples.append(_point_sample(key, dict(res.factors.groups), found, pts, scan_variants(res, params)))
@@ -143,7 +144,8 @@ def _point_sample(key: str, groups: dict, found: dict, ref_points: dict, variant
 
 def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike, out: str | os.PathLike,
                   id_column: str | None = None, units: str = "mm", name: str | None = None,
-                  params: CalibrationParams = CalibrationParams(), description: str | None = None) -> str:
+                  params: CalibrationParams = CalibrationParams(), description: str | None = None,
+                  overrides: dict | None = None) -> str:
     """Calibrate a profile and write it as TOML.
 
     Args:
@@ -160,16 +162,22 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         params: calibration thresholds.
         description: the profile's description (default: what it was
             calibrated on).
+        overrides: method parameters ("group.name" -> value) the scans are
+            landmarked with; the profile keeps them (scans only: a landmark
+            file was found with its own).
 
     Returns:
         A Markdown summary: the rules and each landmark's differences before
         and after (in-sample).
     """
+    method = LandmarkParams().with_overrides(overrides or {})
+    if overrides and calibration_inputs(inputs)[1]:
+        raise ParameterError("--set applies to scans: landmark files were found with parameters of their own")
     if detect_format(reference) is not None:
         if not Path(reference).is_file():
             raise ScanNotFoundError(f"{reference}: no such file")
         scans, files = calibration_inputs(inputs)
-        samples = reference_samples(reference, scans, files, params)
+        samples = reference_samples(reference, scans, files, params, method)
         cols = [c for c in LANDMARK_IDS if any(c in s.reference for s in samples)]
     else:
         table = read_table(reference, id_column)
@@ -180,7 +188,7 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         samples = []
         scans, files = calibration_inputs(inputs)
         for f in scans + files:
-            s = scan_sample(f, set(table.values), params) if f in scans else read_sample(f, set(table.values))
+            s = scan_sample(f, set(table.values), params, method) if f in scans else read_sample(f, set(table.values))
             if s is not None:
                 ref = {c: v * scale for c, v in table.values[s.name].items() if c in cols and v is not None}
                 samples.append(Sample(s.name, s.groups, s.measured, ref, s.variants))
@@ -188,7 +196,8 @@ def run_calibrate(inputs: list[str | os.PathLike], reference: str | os.PathLike,
         raise ParameterError(f"only {len(samples)} landmark files or scans match subjects of {reference}; "
                              f"calibration needs at least {params.min_group_n}")
     prof = calibrate(samples, cols, params, name or Path(out).stem,
-                     description or f"calibrated on {len(samples)} subjects against {Path(reference).name}")
+                     description or f"calibrated on {len(samples)} subjects against {Path(reference).name}",
+                     dict(overrides or {}))
     write_text(out, profile_to_toml(prof))
     tuned = _tuned_text(prof, params, samples, cols)
     lines = [f"# Calibration profile {prof.name!r} ({len(samples)} subjects)", "",

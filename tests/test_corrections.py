@@ -178,3 +178,28 @@ def test_a_horizontal_offset_slides_a_point_along_the_surface(average):
     assert moved[2] == pytest.approx(0.0, abs=1e-9) and 8.0 < moved[1] < 16.0
     assert _off_surface(average, [sw.position])[0] < 1.5
     assert [c.group for c in res.corrections if c.landmark == "side_waist_left"] == ["all=all", "surface"]
+
+
+def test_a_profile_finds_the_landmarks_with_its_parameters(average, tmp_path):
+    from landmarks.calibrate import profile_to_toml
+    from landmarks.corrections import load_profile
+
+    prof = Profile("widest", "", (), (("waist.side_points", "widest"),))
+    f = tmp_path / "p.toml"
+    f.write_text(profile_to_toml(prof))
+    assert load_profile(str(f)) == prof
+    res = find_landmarks(average, profile=str(f))
+    assert res.params.waist.side_points == "widest"
+    # the outermost points of the waist section: the mesh's own section there
+    mesh = trimesh.Trimesh(average.vertices, average.faces, process=False)
+    for side, sgn in (("left", 1.0), ("right", -1.0)):
+        p = np.asarray(res.landmarks[f"side_waist_{side}"].position)
+        cut = mesh.section(plane_origin=(0.0, 0.0, p[2]), plane_normal=(0.0, 0.0, 1.0)).vertices
+        torso = cut[np.abs(cut[:, 0]) < 200.0]  # not the hands
+        assert sgn * p[0] == pytest.approx(np.max(sgn * torso[:, 0]), abs=1.0)
+        assert abs(p[1] - torso[np.argmax(sgn * torso[:, 0]), 1]) < 15.0
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "b"\n[parameters]\n"waist.side_points" = "nope"\n')
+    with pytest.raises(ParameterError) as err:
+        load_profile(str(bad))
+    assert "\n" not in str(err.value) and "waist.side_points" in str(err.value)

@@ -47,6 +47,11 @@ def test_cli_calibrates_from_landmark_files_and_the_profile_moves_the_points(sam
                                                                   abs=1e-3)
     assert res.landmarks["back_neck"].uncorrected == base.landmarks["back_neck"].position
     assert {c.landmark for c in res.corrections} == {"back_neck", "bust_left"}
+    # landmark files were found with their own parameters: --set is for scans
+    r = _run("calibrate", tmp_path, "--reference", ref, "--units", "cm", "--out", tmp_path / "s.toml",
+             "--set", "waist.side_points=widest")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--set applies to scans" in r.stderr
+    assert not (tmp_path / "s.toml").exists()
 
 
 def test_cli_calibrate_user_errors(tmp_path, sample_paths):
@@ -88,8 +93,10 @@ def test_cli_calibrates_the_girth_deviation_from_scans(sample_paths, tmp_path, s
     assert [r.landmarks for r in load_profile(str(tmp_path / "m.toml")).rules if r.parameter is not None] == [
         ("back_neck",)]
     out = tmp_path / "scanner.toml"
-    r = _run("calibrate", *sample_paths, "--reference", ref, "--out", out)
+    r = _run("calibrate", *sample_paths, "--reference", ref, "--out", out, "--set", "waist.side_points=widest")
     assert r.returncode == 0, r.stderr
+    # the scans were landmarked with it, and the profile keeps it
+    assert load_profile(str(out)).parameters == (("waist.side_points", "widest"),)
     assert "neck.girth_deviation = 0.17 (back_neck)" in r.stdout
     assert [r.landmarks for r in load_profile(str(out)).rules if r.parameter is not None] == [
         ("back_neck",), ("side_neck_left", "side_neck_right")]
