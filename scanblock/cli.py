@@ -340,27 +340,17 @@ def _cmd_validate(args) -> int:
 def _cmd_calibrate(args) -> int:
     from landmarks.calibrate import CalibrationParams
 
+    from .options import method_overrides
     from .tuning import run_calibrate
 
     md = run_calibrate(args.inputs, args.reference, args.out, args.id_column, args.units, args.name,
                        CalibrationParams(min_group_n=args.min_group, max_p=args.max_p, tune_together=args.tune_together,
                                          **({} if args.groupings is None else
                                             {"groupings": tuple(g.strip() for g in args.groupings.split(",") if g.strip())})),
-                       overrides=_method_overrides(args.set))
+                       overrides=method_overrides(args.set))
     print(md, end="")
     print(f"wrote {args.out}")
     return 0
-
-
-def _method_overrides(items: list[str]) -> dict:
-    """``--set`` assignments as method parameters, typed and range-checked
-    (an unknown name or a value out of range fails in one line)."""
-    from landmarks.paramfile import parse_assignments
-    from landmarks.params import LandmarkParams
-
-    raw = parse_assignments(items)
-    p = LandmarkParams().with_overrides(raw)
-    return {k: getattr(getattr(p, k.split(".", 1)[0]), k.split(".", 1)[1]) for k in raw}
 
 
 def _cmd_info(args) -> int:

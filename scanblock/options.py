@@ -93,3 +93,11 @@ def method_setup(config: str | None = None, overrides: Iterable[str] = (),
             except ParameterError as exc:
                 raise ParameterError(f"profile {profile}: {exc}") from None
     return params, prof
+
+
+def method_overrides(items: list[str]) -> dict:
+    """``--set`` assignments as method parameters, typed and range-checked
+    (an unknown name or a value out of range fails in one line)."""
+    raw = parse_assignments(items)
+    p = LandmarkParams().with_overrides(raw)
+    return {k: getattr(getattr(p, k.split(".", 1)[0]), k.split(".", 1)[1]) for k in raw}
