@@ -81,11 +81,16 @@ def method_setup(config: str | None = None, overrides: Iterable[str] = (),
     """The method parameters (defaults, a TOML file, ``group.name=value``
     overrides) and the correction profile; bad ones raise ParameterError
     (before any scan is loaded: the value of each of the profile's parameter
-    rules is checked too, though it is applied only to the bodies of its group)."""
+    rules is checked too, though it is applied only to the bodies of its group;
+    an override that contradicts a parameter the profile was calibrated with is refused)."""
     params = LandmarkParams.from_toml(config) if config else LandmarkParams()
     if overrides:
         params = params.with_overrides(parse_assignments(list(overrides)))
     prof = load_profile(profile)
+    given = parse_assignments(list(overrides)) if overrides else {}
+    for k, v in prof.parameters:
+        if k in given and LandmarkParams().with_overrides({k: given[k]}) != LandmarkParams().with_overrides({k: v}):
+            raise ParameterError(f"--set {k}={given[k]} conflicts with profile {profile}, calibrated with {k} = {v}")
     for r in prof.rules:
         if r.parameter is not None:
             try:

@@ -125,3 +125,16 @@ def test_calibration_inputs_split_scans_from_landmark_files(tmp_path, sample_pat
     got_scans, got_files = calibration_inputs([scans, lm, sample_paths[1]])
     assert got_scans == [scans / "a.ply", scans / "sub" / "b.stl", sample_paths[1]]
     assert got_files == [lm / "a.json"]
+
+
+def test_a_set_that_contradicts_the_profile_is_refused(sample_paths, tmp_path):
+    # sizestream's corrections were calibrated with the widest-point side waist
+    out = tmp_path / "lm.json"
+    r = _run("landmarks", sample_paths[0], "--profile", "sizestream", "--set", "waist.side_points=half_depth",
+             "--json", out)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "conflicts with profile sizestream" in r.stderr
+    assert not out.exists()
+    r = _run("landmarks", sample_paths[0], "--profile", "sizestream", "--set", "waist.side_points=widest",
+             "--json", out)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(out.read_text())["parameters"]["waist"]["side_points"] == "widest"
