@@ -348,11 +348,9 @@ def main() -> None:
     if args.limit:
         scans = scans[:args.limit]
     try:
-        from landmarks import LandmarkParams
-        from landmarks.paramfile import parse_assignments
+        from scanblock.options import method_overrides
 
-        overrides = parse_assignments(args.set)
-        LandmarkParams().with_overrides(overrides)  # a bad name or value fails before any scan
+        overrides = method_overrides(args.set)  # typed; a bad name or value fails before any scan
         records = run(scans, args.reference, args.profile, args.workers, args.meshes, args.sweep, overrides)
     except ScanblockError as exc:
         raise SystemExit(f"accuracy_real: {exc}") from None

@@ -75,18 +75,12 @@ def cross_validated(records: list[dict]) -> tuple[list[dict], dict[str, int]]:
                     chosen[k] = chosen.get(k, 0) + 1
         z = apply_heights(profiles[sid], s.groups, s.measured, s.variants)
         dxy = horizontal_offsets(profiles[sid], s.groups)
-        lm = {k: [p[0] + dxy.get(k, (0.0, 0.0))[0], p[1] + dxy.get(k, (0.0, 0.0))[1], float(z[k])] if k in z else p
-              for k, p in r["landmarks"].items()}
+        lm = {}
+        for k, p in r["landmarks"].items():
+            dx, dy = dxy.get(k, (0.0, 0.0))
+            lm[k] = [p[0] + dx, p[1] + dy, float(z[k])] if k in z else p
         out.append({**r, "landmarks": lm})
     return out, chosen
-
-
-def _typed(overrides: dict) -> dict:
-    """``--set`` strings of the records as the parameters' own types."""
-    from landmarks import LandmarkParams
-
-    p = LandmarkParams().with_overrides(overrides)
-    return {k: getattr(getattr(p, k.split(".", 1)[0]), k.split(".", 1)[1]) for k in overrides}
 
 
 def main() -> None:
@@ -113,7 +107,7 @@ def main() -> None:
     if args.profile_out:
         from landmarks.calibrate import calibrate, profile_to_toml
 
-        prof = calibrate(samples_of(records), name=args.name, parameters=_typed(d.get("parameters") or {}))
+        prof = calibrate(samples_of(records), name=args.name, parameters=d.get("parameters") or {})
         Path(args.profile_out).write_text(profile_to_toml(prof))
 
 

@@ -124,14 +124,14 @@ def load_profile(name_or_path: str) -> Profile:
     pars = data.get("parameters", {})
     if not isinstance(pars, dict):
         raise ParameterError(f"{where}: [parameters] must be a table of group.name = value")
+    flat = {f"{k}.{k2}": v2 for k, v in pars.items() if isinstance(v, dict) for k2, v2 in v.items()}
+    flat.update({str(k): v for k, v in pars.items() if not isinstance(v, dict)})
     try:
         from .params import LandmarkParams
 
-        LandmarkParams().with_overrides(dict(pars))
+        LandmarkParams().with_overrides(flat)
     except ParameterError as exc:
         raise ParameterError(f"{where}: [parameters]: {exc}") from exc
-    flat = {f"{k}.{k2}": v2 for k, v in pars.items() if isinstance(v, dict) for k2, v2 in v.items()}
-    flat.update({str(k): v for k, v in pars.items() if not isinstance(v, dict)})
     return Profile(str(data.get("name", Path(where).stem)), str(data.get("description", "")), tuple(rules),
                    tuple(sorted((k, tuple(v) if isinstance(v, list) else v) for k, v in flat.items())))
 

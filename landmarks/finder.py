@@ -143,10 +143,9 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     factors = shape_factors(body, lm, params.shape, weight_kg, float(np.mean(gaps)) if gaps else None)
     t["shape"] = time.perf_counter()
     rules = active_rules(prof, factors)
-    lm, done = _parameter_rules(body, lm, rules, params, neck, tol)
     # a height a parameter rule set goes onto the surface from either side; a
     # whole point found again (the armpit crease) stays where it was found
-    by_rule = dict.fromkeys(c.landmark for c in done if c.note.split(" = ")[0] not in WHOLE_POINT_PARAMETERS)
+    lm, done, by_rule = _parameter_rules(body, lm, rules, params, neck, tol)
     lm, offs = apply_offsets(lm, rules)
     done += offs
     # a horizontal offset slides a point along the surface: back onto it from either side
@@ -161,7 +160,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
 
 
 def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: LandmarkParams, neck: NeckResult,
-                     tol: float) -> tuple[dict[str, Landmark], list[Correction]]:
+                     tol: float) -> tuple[dict[str, Landmark], list[Correction], dict[str, None]]:
     """Apply the active rules that set a method parameter: each point they
     list takes the height found again with the rule's value (the neck is
     found once per value; steps 1-2 are reused when only the girth deviation
@@ -173,8 +172,9 @@ def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: Landmar
     point of the armscye curve).  A rule
     moves points, not curves: the neck line stays the one found with the
     method's own parameters (a larger deviation's plane often runs into the
-    shoulders and gives none), so points it moved lie off it."""
-    lm, done = dict(lm), []
+    shoulders and gives none), so points it moved lie off it.  Returns the
+    landmarks, the corrections and the IDs given a height only."""
+    lm, done, heights = dict(lm), [], {}
     reruns: dict[tuple[str, float], dict[str, Landmark]] = {}
     for r in rules:
         if r.parameter is None:
@@ -192,7 +192,9 @@ def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: Landmar
                                                          f"{r.factor}={r.group}")
                 done.append(Correction(k, f"{r.factor}={r.group}", tuple(float(a - b) for a, b in zip(new, old)),
                                        f"{r.parameter} = {r.value}"))
-    return lm, done
+                if not whole:
+                    heights[k] = None
+    return lm, done, heights
 
 
 def _found_again(body: Body, lm: dict[str, Landmark], params: LandmarkParams, parameter: str, value: float,

@@ -87,9 +87,9 @@ def method_setup(config: str | None = None, overrides: Iterable[str] = (),
     if overrides:
         params = params.with_overrides(parse_assignments(list(overrides)))
     prof = load_profile(profile)
-    given = parse_assignments(list(overrides)) if overrides else {}
+    given = method_overrides(list(overrides)) if overrides else {}
     for k, v in prof.parameters:
-        if k in given and LandmarkParams().with_overrides({k: given[k]}) != LandmarkParams().with_overrides({k: v}):
+        if k in given and given[k] != v:
             raise ParameterError(f"--set {k}={given[k]} conflicts with profile {profile}, calibrated with {k} = {v}")
     for r in prof.rules:
         if r.parameter is not None:
