@@ -11,6 +11,10 @@ from .body import Body
 from .params import ArmscyeParams
 from .results import Landmark
 
+#: How an axilla found at the armpit's crease is described (its method's
+#: start): a point inside the body, between the folds, never put onto the surface.
+CREASE_METHOD = "armpit crease"
+
 
 def hole_above(body: Body, ax: np.ndarray, p: ArmscyeParams) -> bool:
     """Whether a torso loop of the stack sections within ``axilla_hole_check_mm``
@@ -129,5 +133,5 @@ def crease_axilla(body: Body, ax0: np.ndarray, lowest: np.ndarray, side: str, p:
         return Landmark.at(lid, lowest, "lowest point of the armscye curve", note + (
             f"the arm-torso notches never shallow to {p.axilla_notch_fraction:g} of their depth within "
             f"{p.notch_search_mm:.0f} mm above the temporary axilla: the lowest point of the armscye curve instead",))
-    return Landmark.at(lid, pt, f"armpit crease: the arm-torso notches shallowed to "
+    return Landmark.at(lid, pt, f"{CREASE_METHOD}: the arm-torso notches shallowed to "
                        f"{p.axilla_notch_fraction:g} of their depth (inside the body, between the folds)", note)

@@ -9,6 +9,7 @@ import numpy as np
 
 from surfacing import FitParams, Scan, SectionCurve, SectionParams
 
+from .armpit import CREASE_METHOD
 from .armscye import find_armscye
 from .back import find_back
 from .body import Body
@@ -150,7 +151,10 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     done += offs
     # a horizontal offset slides a point along the surface: back onto it from either side
     by_rule.update(dict.fromkeys(c.landmark for c in offs if c.offset_mm[0] or c.offset_mm[1]))
-    lm, placed = onto_surface(body, lm, dict.fromkeys(c.landmark for c in done), params.correction, by_rule)
+    # the armpit's crease is a point inside the body, corrected or not
+    inside = {k for k, l in lm.items() if l.found and l.method.startswith(CREASE_METHOD)}
+    lm, placed = onto_surface(body, lm, dict.fromkeys(c.landmark for c in done if c.landmark not in inside),
+                              params.correction, by_rule)
     done += placed
     t["corrections"] = time.perf_counter()
     ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}

@@ -73,7 +73,7 @@ class NeckParams(Params, group="neck", relations=(("tilt_step_deg", "<=", "tilt_
     deviation_reference: str = param("tilted", choices=("tilted", "horizontal"))
     deviation_search_mm: float = param(120.0, ge=0.0, le=500.0)
     front_window_mm: tuple[float, float] = span((10.0, 150.0), ge=0.0, le=1000.0)
-    front_max_drop_fraction: float = param(0.075, gt=0.0, le=0.3)
+    front_max_drop_fraction: float = param(0.065, gt=0.0, le=0.3)
     min_recess_mm: float = param(1.0, ge=0.0, le=50.0)
     front_max_rise_mm: float = param(20.0, ge=0.0, le=1000.0)
     front_posterior_recess_mm: float = param(5.0, ge=0.0, le=100.0)
@@ -182,14 +182,15 @@ class ArmscyeParams(Params, group="armscye", relations=(
             when, in the stack section the first distance above it, the
             notches between arm and torso within the second distance of it
             laterally are on average deeper than the third, mm.
-        axilla_notch_fraction: 0: the axilla is the lowest point of the
-            armscye curve (the study's); above 0: it is raised to the armpit's
-            crease, where going up from the temporary axilla the arm-torso
-            notches of the stack sections (within ``contact_band_mm`` of it)
-            have shallowed to this fraction of their deepest within
+        axilla_notch_fraction: above 0: the axilla is the armpit's crease,
+            where going up from the temporary axilla the arm-torso notches of
+            the stack sections (within ``contact_band_mm`` of it) have
+            shallowed to this fraction of their deepest within
             ``notch_reference_mm`` above it, halfway between the front and
-            back notches, inside the body (a scanner's construction point;
-            above an arm lying against the chest).
+            back notches, inside the body (it holds above an arm lying against
+            the chest); 0: the lowest point of the armscye curve (the study's
+            letter, which the ``study`` profile keeps with its corrections).
+            The folds are found from the armscye curve either way.
         notch_reference_mm, notch_search_mm: the depth the notches shallow
             from is the deepest within the first distance above the temporary
             axilla; the crease is searched within the second, mm (none
@@ -241,6 +242,6 @@ class ArmscyeParams(Params, group="armscye", relations=(
     contact_check_above_mm: float = param(100.0, gt=0.0, le=500.0)
     contact_band_mm: float = param(40.0, gt=0.0, le=300.0)
     contact_notch_mm: float = param(15.0, gt=0.0, le=300.0)
-    axilla_notch_fraction: float = param(0.0, ge=0.0, lt=1.0)
+    axilla_notch_fraction: float = param(0.3, ge=0.0, lt=1.0)
     notch_reference_mm: float = param(20.0, gt=0.0, le=200.0)
     notch_search_mm: float = param(200.0, ge=10.0, le=500.0)

@@ -18,7 +18,7 @@ import numpy as np
 
 from landmarks.calibrate import (TUNABLE, CalibrationParams, Sample, apply_heights, calibrate, profile_to_toml,
                                  scan_variants, tunable_points, tuned_sets)
-from landmarks.params import LandmarkParams, NeckParams
+from landmarks.params import ArmscyeParams, LandmarkParams, NeckParams
 from landmarks.results import LANDMARK_IDS
 from landmarks import find_landmarks
 from surfacing import ParameterError, ScanNotFoundError, prepare_scan
@@ -221,7 +221,8 @@ def _found_with(par: str) -> str:
     """What the points a tunable parameter moves were found with, in words."""
     if par == "neck.girth_deviation":
         return f"the {NeckParams().girth_deviation:.0%}"
-    return "the lowest point of the armscye curve"  # armscye.axilla_notch_fraction = 0
+    fraction = ArmscyeParams().axilla_notch_fraction
+    return f"the crease at {fraction:g}" if fraction > 0 else "the lowest point of the armscye curve"
 
 
 def _tuned_text(prof, params: CalibrationParams, samples: list[Sample], cols: list[str]) -> str:

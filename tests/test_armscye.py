@@ -521,22 +521,25 @@ def test_the_crease_is_where_the_notches_shallow_to_the_fraction():
 
 
 def test_a_profile_can_raise_the_axillae_to_the_crease(landmark_results):
-    """The parameter rule of a calibrated profile (as the sizestream one's)
-    moves each axilla to the crease height that axilla_notch_fraction finds."""
+    """The default axilla is the crease; the study's is the lowest point of the
+    armscye curve, lower; a profile's parameter rule (as calibration writes)
+    moves the study's axilla to the crease height that axilla_notch_fraction finds."""
     from landmarks import find_landmarks
     from landmarks.corrections import CorrectionRule, Profile
     from landmarks.params import LandmarkParams
 
-    res = landmark_results["female_average"]
+    res = landmark_results["female_average"]  # the default: the crease at 0.3
     prof = Profile("t", "", (CorrectionRule("all", "all", ("axilla_left", "axilla_right"), None,
                                             "armscye.axilla_notch_fraction", 0.3),))
-    direct = find_landmarks(res.scan, LandmarkParams().with_overrides({"armscye.axilla_notch_fraction": 0.3}))
-    ruled = find_landmarks(res.scan, profile=prof)
+    study = LandmarkParams().with_overrides({"armscye.axilla_notch_fraction": 0.0})
+    lowest = find_landmarks(res.scan, study)
+    ruled = find_landmarks(res.scan, study, profile=prof)
     for side in ("left", "right"):
         k = f"axilla_{side}"
-        assert direct.landmarks[k].method.startswith("armpit crease")
-        assert direct.landmarks[k].position[2] > res.landmarks[k].position[2] + 5.0
-        assert ruled.landmarks[k].position[2] == pytest.approx(direct.landmarks[k].position[2], abs=1e-6)
-        assert ruled.landmarks[k].uncorrected == pytest.approx(res.landmarks[k].position)
+        assert res.landmarks[k].method.startswith("armpit crease")
+        assert lowest.landmarks[k].method == "lowest point of the armscye curve"
+        assert res.landmarks[k].position[2] > lowest.landmarks[k].position[2] + 5.0
+        assert ruled.landmarks[k].position[2] == pytest.approx(res.landmarks[k].position[2], abs=1e-6)
+        assert ruled.landmarks[k].uncorrected == pytest.approx(lowest.landmarks[k].position)
     with pytest.raises(ParameterError):
         ArmscyeParams(axilla_notch_fraction=1.0)

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from landmarks import LANDMARK_IDS, find_landmarks
+from landmarks import LANDMARK_IDS, LandmarkParams, find_landmarks
 from surfacing import RawScan, load_scan, prepare_scan
 
 REF = json.loads((Path(__file__).parent.parent / "examples" / "data" / "reference_landmarks.json").read_text())
@@ -83,7 +83,9 @@ BOUNDS = {
     # shoulder: the shoulder's ridge line bends 8-9 mm below the anny reference vertex (over
     # the acromion) on the generated test scans (SD 7 mm; 11 and 14 mm on two samples), a
     # definition offset the anny profile removes; on real scans it agrees with Size Stream's
-    "back_neck": 20.0, "front_neck": 30.0, "side_neck": 30.0, "shoulder": 18.0, "axilla": 8.0,
+    # axilla: the references are the study's (the lowest point of the armscye curve); the
+    # default axilla, the armpit's crease, lies 10-35 mm above it (study's own: next test)
+    "back_neck": 20.0, "front_neck": 30.0, "side_neck": 30.0, "shoulder": 18.0,
     "front_axilla_fold": 20.0, "back_axilla_fold": 10.0, "bust": 10.0, "back_waist": 30.0,
 }
 
@@ -103,11 +105,28 @@ def test_heights_near_references(sample_paths, sample_scans, landmark_results, n
         got = np.asarray(res.landmarks[lid].position)
         assert abs(got[2] - truth[2]) <= BOUNDS[prefix], (lid, got[2] - truth[2])
         checked += 1
-    assert checked >= 15
+    assert checked >= 13
+    for side in ("left", "right"):
+        rise = res.landmarks[f"axilla_{side}"].position[2] - scan.frame.to_canonical(ref[f"axilla_{side}"][None])[0][2]
+        assert 10.0 <= rise <= 35.0, (side, rise)
     # bust points: close in 3D too (the nipple cap centre)
     for side in ("left", "right"):
         truth = scan.frame.to_canonical(ref[f"bust_{side}"][None])[0]
         assert np.linalg.norm(np.asarray(res.landmarks[f"bust_{side}"].position) - truth) < 12.0
+
+
+@pytest.mark.parametrize("name", ["female_thin", "female_average", "female_high_bmi"])
+def test_the_study_axilla_is_near_its_reference(sample_paths, sample_scans, name):
+    """With axilla_notch_fraction 0 the axilla is the study's, the lowest point of
+    the armscye curve: within 8 mm of the sample's vertex-defined armpit."""
+    path = [p for p in sample_paths if p.stem == name][0]
+    scan = sample_scans[name]
+    res = find_landmarks(scan, LandmarkParams().with_overrides({"armscye.axilla_notch_fraction": 0.0}))
+    for side in ("left", "right"):
+        lid = f"axilla_{side}"
+        truth = scan.frame.to_canonical(np.asarray(REF["samples"][path.name]["landmarks"][lid]["position_mm"])[None])[0]
+        assert res.landmarks[lid].method == "lowest point of the armscye curve"
+        assert abs(res.landmarks[lid].position[2] - truth[2]) <= 8.0, (lid, res.landmarks[lid].position[2] - truth[2])
 
 
 def test_frames_and_units_carry_through(average_path, results):
@@ -121,11 +140,14 @@ def test_frames_and_units_carry_through(average_path, results):
     assert r.scan.frame.units == "m" and r.scan.frame.up == "+y"
     d = r.to_dict()
     for k in LANDMARK_IDS:
-        assert np.abs(np.array(r.landmarks[k].position) - base.landmarks[k].position).max() < 0.05, k
+        # the crease height is interpolated where the notch depth crosses a fraction
+        # of it: a few hundredths of a mm of depth from the resampled mesh move it more
+        tol = 0.5 if k.startswith("axilla") else 0.05
+        assert np.abs(np.array(r.landmarks[k].position) - base.landmarks[k].position).max() < tol, k
         # scan-frame output is the canonical point mapped back into the file's frame (metres)
         q = base.scan.frame.to_scan(np.array([base.landmarks[k].position]))[0]  # in the sample file
         expect = (rot @ q) * 1e-3 + [0.3, 1.0, -0.2]
-        assert np.abs(np.array(d["landmarks"][k]) - expect).max() < 1e-4, k
+        assert np.abs(np.array(d["landmarks"][k]) - expect).max() < 2e-3 * tol, k
 
 
 def test_missing_landmarks_have_reasons_and_the_rest_is_found(average_path, tmp_path):

@@ -220,11 +220,11 @@ def test_no_plausible_section_gives_no_neck_line(lines):
         NeckParams(neck_line_girth_range=(1.6, 1.0))
 
 
-def test_a_front_neck_below_any_suprasternale_is_sought_again(sample_scans, landmark_results):
+def test_a_front_neck_below_any_suprasternale_is_sought_again(sample_scans):
     """With a limit tighter than the sample's own drop, the front neck is
-    sought again above it and says so; with the default the point stands."""
+    sought again above it and says so; with a looser one the point stands."""
     scan = sample_scans["female_high_bmi"]
-    base = landmark_results["female_high_bmi"]
+    base = find_landmarks(scan, LandmarkParams(neck=NeckParams(front_max_drop_fraction=0.3)))
     drop = base.landmarks["back_neck"].position[2] - base.landmarks["front_neck"].position[2]
     frac = 0.5 * drop / scan.stature
     res = find_landmarks(scan, LandmarkParams(neck=NeckParams(front_max_drop_fraction=frac)))
@@ -233,4 +233,3 @@ def test_a_front_neck_below_any_suprasternale_is_sought_again(sample_scans, land
     assert fn.position[2] >= bn.position[2] - frac * scan.stature - 1e-6
     assert any("sought again" in w for w in fn.warnings)
     assert not any("sought again" in w for w in base.landmarks["front_neck"].warnings)
-
