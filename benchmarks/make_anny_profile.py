@@ -30,12 +30,7 @@ from scanblock.tuning import run_calibrate  # noqa: E402
 
 DESCRIPTION = ("Calibrated on {n} generated anny bodies (BMI groups, neck, shoulder and upper-body postures, "
                "arms touching) against vertex-defined anatomical landmarks: for scans without reference data of "
-               "their own. Synthetic bodies, not a survey: check it on your scanner's data. Their armpit reference is the "
-               "study's axilla, so the axilla is found as the study finds it (the lowest point of the armscye curve).")
-
-#: The method parameters the bodies are landmarked with (kept in the profile): the
-#: reference armpit is the study's definition, not the armpit's crease.
-PARAMETERS = {"armscye.axilla_notch_fraction": 0.0}
+               "their own. Synthetic bodies, not a survey: check it on your scanner's data.")
 
 
 def main() -> None:
@@ -55,7 +50,7 @@ def main() -> None:
                 z = truth_heights({k: np.asarray(v, float) for k, v in b["landmarks_canonical_mm"].items()})
                 w.writerow([Path(b["file"]).stem] + [f"{z[k]:.3f}" if k in z else "" for k in LANDMARK_IDS])
         md = run_calibrate([root / b["file"] for b in bodies], ref, args.out, name="anny",
-                           description=DESCRIPTION.format(n=len(bodies)), overrides=PARAMETERS)
+                           description=DESCRIPTION.format(n=len(bodies)))
     print(md, end="")
     print(f"wrote {args.out}")
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from surfacing import FitParams, ScanblockError, SectionParams
@@ -45,7 +46,9 @@ def _landmark_kwargs(args) -> dict:
 def _parser() -> argparse.ArgumentParser:
     from .validation import DEFAULT_TOLERANCE_MM
 
-    ap = argparse.ArgumentParser(
+    from .options import OneLineParser
+
+    ap = OneLineParser(
         prog="scanblock",
         description="3D body scan to CAD-ready geometry: B-spline sections, landmarks, measurements, bodice block.",
     )
@@ -391,6 +394,9 @@ def main(argv: list[str] | None = None) -> int:
         msg = " ".join(str(exc).split())
         print(f"scanblock: error: {msg}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader stopped early (| head): not an error; silence the exit flush
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except OSError as exc:  # unwritable output folder and the like
         print(f"scanblock: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
         return 2

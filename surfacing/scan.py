@@ -143,6 +143,11 @@ def _horizontal_points(points: np.ndarray, idx: np.ndarray, normal_z: float,
     return out
 
 
+def _extent_text(extent: np.ndarray) -> str:
+    """A bounding box's size in words, for messages."""
+    return " x ".join(f"{e:.3g}" for e in extent) + " (scan units)"
+
+
 def prepare_scan(
     source: str | os.PathLike | RawScan,
     units: str | None = None,
@@ -169,6 +174,10 @@ def prepare_scan(
     v, f, cross, n_bad, n_deg = remove_invalid(raw.vertices, raw.faces)
     if len(v) == 0:
         raise EmptyScanError(f"{raw.path or 'scan'}: no valid vertices")
+    extent = np.ptp(v.astype(np.float64), axis=0)
+    if len(v) < 4 or not np.all(np.isfinite(extent)) or np.count_nonzero(extent > 0) < 3:
+        raise EmptyScanError(f"{raw.path or 'scan'}: {len(v)} vertices spanning {_extent_text(extent)}: "
+                             "no solid to measure (a scan needs points spread in three dimensions)")
     v, f, cross, n_comp, n_stray = remove_stray(v, f, params.cleaning, cross)
     notes: list[str] = []
 

@@ -23,6 +23,13 @@ def _write(path, data: bytes):
     return path
 
 
+def _ascii_ply(points) -> bytes:
+    """A point-cloud PLY (vertices only) of ``points : (n, 3) float``."""
+    head = ("ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+            "end_header\n" % len(points))
+    return (head + "".join("%.9g %.9g %.9g\n" % tuple(p) for p in points)).encode()
+
+
 def _bad_inputs(tmp_path, sample):
     good = sample.read_bytes()
     head_end = good.index(b"end_header\n") + len(b"end_header\n")
@@ -35,7 +42,16 @@ def _bad_inputs(tmp_path, sample):
     pole = trimesh.creation.cylinder(radius=150, height=1650)
     pole.export(tmp_path / "pole.off")
     stl = (tmp_path / "cube.stl").read_bytes()
+    rng = np.random.default_rng(2)
+    plane = trimesh.creation.box(extents=[600.0, 0.0, 1650.0])  # a vertical sheet, no thickness
+    plane.apply_translation([0.0, 0.0, 825.0])
+    plane.export(tmp_path / "sheet.ply")
+    huge = rng.uniform(-1.0, 1.0, (1000, 3)) * np.finfo(np.float32).max
     return [
+        (_write(tmp_path / "one_vertex.ply", _ascii_ply([[0.0, 0.0, 0.0]])), EmptyScanError),
+        (_write(tmp_path / "same_point.ply", _ascii_ply([[1.0, 2.0, 3.0]] * 1000)), EmptyScanError),
+        (tmp_path / "sheet.ply", EmptyScanError),
+        (_write(tmp_path / "float32_max.ply", _ascii_ply(huge)), NotAPersonError),
         (tmp_path / "missing.ply", ScanNotFoundError),
         (_write(tmp_path / "empty.obj", b""), EmptyScanError),
         (_write(tmp_path / "scan.fbx", b"Kaydara FBX Binary"), UnknownFormatError),
@@ -78,7 +94,7 @@ def _cli(*args, cwd=None):
 
 def test_cli_bad_inputs_exit_2_with_one_line(tmp_path, average_path):
     cases = _bad_inputs(tmp_path, average_path)
-    for path, _ in cases[:5] + cases[9:11]:
+    for path, _ in cases[:9] + cases[13:15]:
         out = tmp_path / f"out_{path.stem}"
         r = _cli("sections", path, "--out", out)
         assert r.returncode == 2, (path, r.stderr)
@@ -94,3 +110,21 @@ def test_cli_bad_parameter_exit_2(tmp_path, average_path):
     assert not (tmp_path / "o").exists()
     r = _cli("sections", average_path, "--out", tmp_path / "o", "--up", "sideways")
     assert r.returncode == 2 and "axis" in r.stderr
+
+
+def test_cli_usage_errors_are_one_line(tmp_path):
+    for args in (["landmarks"], ["landmarks", "--bogus", "x.ply"], ["frob"], ["landmarks", "x.ply", "--set"]):
+        r = _cli(*args)
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2 and len(lines) == 1 and lines[0].startswith("scanblock: error: "), (args, r.stderr)
+    assert "landmarks: the following arguments are required: scan" in _cli("landmarks").stderr
+
+
+def test_a_reader_that_stops_early_is_no_error():
+    # `scanblock defaults | head -1`: the pipe closes under a long output
+    r = subprocess.run(f'"{sys.executable}" -m scanblock defaults | head -1', shell=True, capture_output=True,
+                       text=True, timeout=120, executable="/bin/bash")
+    assert r.stdout.startswith("# scanblock") and r.stderr == ""
+    r = subprocess.run(f'"{sys.executable}" -m scanblock defaults | head -1; exit ${{PIPESTATUS[0]}}', shell=True,
+                       capture_output=True, text=True, timeout=120, executable="/bin/bash")
+    assert r.returncode == 0

@@ -78,8 +78,9 @@ def test_anatomical_order(results):
 
 # landmark prefix -> largest allowed |height error| in mm on the three samples
 BOUNDS = {
-    # front neck: thin and heavy bodies sit about 25 mm low without calibration (a steady
-    # offset per BMI group on the 50 test scans, which a calibration profile removes)
+    # front neck: thin bodies sit about 25 mm low without calibration (a steady offset
+    # on the 50 test scans, which a calibration profile removes); heavy ones, whose first
+    # point lies on the sternum, are sought again above front_max_drop_fraction, ~20 mm high
     # shoulder: the shoulder's ridge line bends 8-9 mm below the anny reference vertex (over
     # the acromion) on the generated test scans (SD 7 mm; 11 and 14 mm on two samples), a
     # definition offset the anny profile removes; on real scans it agrees with Size Stream's
