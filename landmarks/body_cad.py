@@ -19,6 +19,7 @@ from surfacing import CadCurve, CadDocument, CadMesh, CadPoint, CadSurface, Plan
 from surfacing.params import Params, nested, param
 from surfacing.surface import MIN_SECTIONS, BSplineSurface, SurfaceParams, surface_between
 
+from .armscye import temporary_axilla
 from .finder import LandmarkResult
 
 #: Rhino layer of each landmark (by ID prefix).
@@ -47,7 +48,8 @@ class BodySurfaceParams(Params):
 
     Attributes:
         arm_cut_below_axilla_mm: the arms are cut off at the armscye planes
-            from this far below the axilla up, mm.
+            from this far below the temporary axilla (where the arm separates
+            from the torso, the study's axilla) up, mm.
         neck_above_min_girth_mm: the neck surface stops this far above the
             minimum neck girth (below the jaw), mm.
         surface: the lofting parameters.
@@ -73,7 +75,10 @@ def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfacePara
         if c is not None:
             n = np.asarray(c.plane.normal)
             cuts.append(Plane.make(c.plane.origin, n if n[0] * sign > 0 else -n, (0.0, 0.0, 1.0)))
-    ax = [lm[f"axilla_{s}"].position[2] for s in ("left", "right") if lm[f"axilla_{s}"].found]
+    # where the arm separates from the torso (the study's axilla), not the crease above it
+    ax = [a[2] for a in (temporary_axilla(result.body, s, result.params.armscye) for s in ("left", "right"))
+          if a is not None] if result.body is not None else []
+    ax = ax or [lm[f"axilla_{s}"].position[2] for s in ("left", "right") if lm[f"axilla_{s}"].found]
     cut_z = (min(ax) if ax else top) - p.arm_cut_below_axilla_mm
     out["torso"] = surface_between(scan, scan.crotch_height, top, tuple(cuts), p.surface, label="torso",
                                    cut_from_z=cut_z)

@@ -75,8 +75,9 @@ def test_bad_reconstruction_parameters_are_refused():
 
 
 # on a sampled cloud, every landmark is found and its height is near the reference
-# (shoulder: the ridge's bend lies 11 mm below this sample's anny reference vertex, see test_finder.BOUNDS)
-CLOUD_BOUNDS = {"back_neck": 20.0, "front_neck": 25.0, "side_neck": 30.0, "shoulder": 18.0, "axilla": 12.0,
+# (shoulder: the ridge's bend lies 11 mm below this sample's anny reference vertex; the
+# axilla, the armpit's crease, 10-35 mm above the study's reference armpit: test_finder.BOUNDS)
+CLOUD_BOUNDS = {"back_neck": 20.0, "front_neck": 25.0, "side_neck": 30.0, "shoulder": 18.0,
                 "back_mid_axilla": 12.0, "bust": 10.0, "back_waist": 30.0}
 
 
@@ -102,7 +103,10 @@ def test_body_cloud_is_meshed_and_its_landmarks_match(average_path, tmp_path):
         err = res.landmarks[lid].position[2] - truth[2]
         assert abs(err) <= CLOUD_BOUNDS[prefix], (lid, err)
         checked += 1
-    assert checked >= 11
+    assert checked >= 9
+    for side in ("left", "right"):
+        truth = scan.frame.to_canonical(np.asarray(ref[f"axilla_{side}"]["position_mm"])[None] * 1e-3)[0]
+        assert 10.0 <= res.landmarks[f"axilla_{side}"].position[2] - truth[2] <= 35.0, side
 
 
 def test_a_closed_mesh_that_crosses_itself_is_meshed_again_one_with_holes_is_not(average_path, tmp_path):
