@@ -90,6 +90,46 @@ def _check_binary_stl(path: Path) -> None:
         )
 
 
+_PLY_SIZES = {"char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort": 2, "int16": 2, "uint16": 2,
+              "int": 4, "uint": 4, "int32": 4, "uint32": 4, "float": 4, "float32": 4, "double": 8, "float64": 8}
+
+
+def _check_ply(path: Path) -> None:
+    """A PLY header states its element counts: reject a file that ends before
+    its data does (trimesh reads what is there, silently)."""
+    with open(path, "rb") as fh:
+        head = fh.read(65536)
+    end = head.find(b"end_header")
+    if not head.startswith(b"ply") or end < 0:
+        return  # trimesh gives the error
+    body_start = head.index(b"\n", end) + 1 if b"\n" in head[end:] else len(head)
+    lines = head[:end].decode("ascii", "replace").splitlines()
+    fmt = next((ln.split()[1] for ln in lines if ln.startswith("format")), "ascii")
+    elements: list[list] = []  # [name, count, fixed size, list count size]
+    for ln in lines:
+        w = ln.split()
+        if len(w) >= 3 and w[0] == "element":
+            elements.append([w[1], int(w[2]) if w[2].isdigit() else 0, 0, 0])
+        elif len(w) >= 3 and w[0] == "property" and elements:
+            if w[1] == "list" and len(w) >= 5:
+                elements[-1][3] += _PLY_SIZES.get(w[2], 1)
+            else:
+                elements[-1][2] += _PLY_SIZES.get(w[1], 4)
+    declared = " and ".join(f"{n} {name}" for name, n, _, _ in elements) + " elements"
+    size = path.stat().st_size - body_start
+    if fmt == "ascii":
+        with open(path, "rb") as fh:
+            fh.seek(body_start)
+            rows = sum(1 for ln in fh if ln.strip())
+        want = sum(n for _, n, _, _ in elements)
+        if rows < want:
+            raise CorruptScanError(f"{path}: truncated PLY: the header declares {declared}, the file holds "
+                                   f"{rows} data lines")
+    elif size < sum(n * (fixed + listed) for _, n, fixed, listed in elements):
+        raise CorruptScanError(f"{path}: truncated PLY: the header declares {declared}, the file holds "
+                               f"{size} bytes of data")
+
+
 def _from_trimesh(obj) -> tuple[np.ndarray, np.ndarray | None]:
     import trimesh
 
@@ -134,7 +174,8 @@ def load_scan(path: str | os.PathLike) -> RawScan:
     ext = p.suffix.lower().lstrip(".")
     if ext not in MESH_FORMATS + POINT_FORMATS:
         known = ", ".join(MESH_FORMATS + POINT_FORMATS)
-        raise UnknownFormatError(f"{p}: unknown scan format '.{ext}' (supported: {known})")
+        what = f"unknown scan format '.{ext}'" if ext else "no file extension to tell the scan format by"
+        raise UnknownFormatError(f"{p}: {what} (supported: {known})")
     if p.stat().st_size == 0:
         raise EmptyScanError(f"{p}: the file is empty")
 
@@ -145,6 +186,8 @@ def load_scan(path: str | os.PathLike) -> RawScan:
 
         if ext == "stl":
             _check_binary_stl(p)
+        elif ext == "ply":
+            _check_ply(p)
         try:
             obj = trimesh.load(str(p), file_type=ext, process=False, force=None)
             verts, faces = _from_trimesh(obj)

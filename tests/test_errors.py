@@ -47,6 +47,7 @@ def _bad_inputs(tmp_path, sample):
     plane.apply_translation([0.0, 0.0, 825.0])
     plane.export(tmp_path / "sheet.ply")
     huge = rng.uniform(-1.0, 1.0, (1000, 3)) * np.finfo(np.float32).max
+    m = trimesh.load(sample, process=False)
     return [
         (_write(tmp_path / "one_vertex.ply", _ascii_ply([[0.0, 0.0, 0.0]])), EmptyScanError),
         (_write(tmp_path / "same_point.ply", _ascii_ply([[1.0, 2.0, 3.0]] * 1000)), EmptyScanError),
@@ -65,6 +66,9 @@ def _bad_inputs(tmp_path, sample):
         (tmp_path / "sphere.ply", NotAPersonError),
         (tmp_path / "head.obj", NotAPersonError),
         (tmp_path / "pole.off", NotAPersonError),
+        (_write(tmp_path / "scan", good), UnknownFormatError),  # no extension
+        (_write(tmp_path / "no_faces.ply", _ascii_ply(m.vertices[:500]).replace(
+            b"end_header", b"element face 900\nproperty list uchar int vertex_indices\nend_header")), CorruptScanError),
     ]
 
 
@@ -72,6 +76,10 @@ def test_each_bad_input_has_its_error(tmp_path, average_path):
     for path, err in _bad_inputs(tmp_path, average_path):
         with pytest.raises(err):
             prepare_scan(path)
+    with pytest.raises(UnknownFormatError, match="no file extension"):
+        prepare_scan(tmp_path / "scan")
+    with pytest.raises(CorruptScanError, match="truncated PLY: the header declares 500 vertex and 900 face"):
+        prepare_scan(tmp_path / "no_faces.ply")
 
 
 def test_impossible_parameters(average_path):
@@ -94,7 +102,7 @@ def _cli(*args, cwd=None):
 
 def test_cli_bad_inputs_exit_2_with_one_line(tmp_path, average_path):
     cases = _bad_inputs(tmp_path, average_path)
-    for path, _ in cases[:9] + cases[13:15]:
+    for path, _ in cases[:9] + cases[13:15] + cases[-2:]:
         out = tmp_path / f"out_{path.stem}"
         r = _cli("sections", path, "--out", out)
         assert r.returncode == 2, (path, r.stderr)
