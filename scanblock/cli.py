@@ -62,6 +62,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the block pieces (default 0: net)")
     p.add_argument("--no-picture", action="store_true", help="skip sections.png")
+    p.add_argument("--overwrite", action="store_true", help="replace the results of an earlier run in --out")
 
     helptext = "torso section curves from crotch to head top, as B-splines"
     p = sub.add_parser("sections", help=helptext, description=helptext)
@@ -211,7 +212,7 @@ def _cmd_run(args) -> int:
     from .run import run
 
     files, warnings = run(args.scan, args.out, args.seam_allowance, picture=not args.no_picture,
-                              **_landmark_kwargs(args))
+                          overwrite=args.overwrite, **_landmark_kwargs(args))
     for f in files:
         print(f"wrote {f}")
     for w in warnings:

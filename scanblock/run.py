@@ -17,6 +17,7 @@ from surfacing import ParameterError, prepare_scan
 from .files import write_block_files, write_cad_files, write_measurement_files, BLOCK_FORMATS
 from .options import check_seam_allowance, check_weight, measurement_values, method_setup
 from .report import write_report
+from .run_folder import prepare_folder, record_run
 from .sections import sections_of, write_sections
 
 
@@ -93,7 +94,7 @@ def run_report(scan: str | os.PathLike, out: str | os.PathLike, **kwargs) -> lis
 
 
 def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: float = 0.0, picture: bool = True,
-        **scan_kwargs) -> tuple[list[Path], list[str]]:
+        overwrite: bool = False, **scan_kwargs) -> tuple[list[Path], list[str]]:
     """The whole job: sections, landmarks, measurements (JSON, CSV, Seamly2D,
     FreeSewing), the block in every format, the CAD files and the report.
 
@@ -105,6 +106,9 @@ def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: floa
         out: output folder.
         seam_allowance_mm: around the block pieces (0: net).
         picture: write sections.png.
+        overwrite: write into a folder that holds results: an earlier run's
+            files are removed first (:mod:`scanblock.run_folder`); without it
+            such a folder is refused.
         **scan_kwargs: as for :func:`run_landmarks`.
 
     Returns:
@@ -113,6 +117,7 @@ def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: floa
     check_seam_allowance(seam_allowance_mm)
     d = Path(out)
     subject = Path(scan).stem
+    prepare_folder(d, overwrite)
     res, ms = run_measure(scan, **scan_kwargs)
     block, warnings = draft_or_warn(ms, subject)
     files = write_sections(sections_of(res), d, picture=picture)
@@ -122,4 +127,5 @@ def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: floa
         files += write_block_files(block, d, list(BLOCK_FORMATS), seam_allowance_mm)
     files += write_cad_files(res, d, ["step", "iges", "3dm"])
     files += write_report(res, ms, block, warnings, d)
+    record_run(d, scan, files)
     return files, warnings

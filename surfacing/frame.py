@@ -39,6 +39,10 @@ class FrameParams(Params):
             spread tells the feet (wide: two feet) from the head top (a small cap).
         end_spread_ratio: the feet end's spread must exceed the other end's by
             this factor to decide the up direction; else the area centroid decides.
+        head_end_max_spread: the canonical body's top ``end_band`` may spread at
+            most this fraction of its bottom one's (points weighing equally):
+            wider, the head is at the bottom (an upside-down body, as a wrong
+            ``--up`` gives).
         width_bands: height bands over which the median width is taken.
         leg_bands: fractions of stature where two separate legs are looked for.
         leg_gap_mm: width of the empty strip between the legs that proves two legs, mm.
@@ -55,6 +59,7 @@ class FrameParams(Params):
     min_aspect: float = param(1.5, gt=0.0, le=20.0)
     end_band: float = param(0.04, gt=0.0, le=0.2)
     end_spread_ratio: float = param(1.5, ge=1.0, le=10.0)
+    head_end_max_spread: float = param(1.0, gt=0.0, le=10.0)
     width_bands: int = param(20, ge=3, le=200)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
     leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
@@ -325,8 +330,9 @@ def _typical_width(vertices: np.ndarray, bands: int) -> float:
 def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> None:
     """Raise NotAPersonError unless canonical ``vertices`` look like a standing person.
 
-    Checks the stature, that the body is taller than wide, and that two legs
-    stand apart at one of the ``leg_bands`` heights.
+    Checks the stature, that the body is taller than wide, that its feet end
+    is at the bottom, and that two legs stand apart at one of the
+    ``leg_bands`` heights.
     """
     z = vertices[:, 2]
     stature = float(z.max() - z.min())
@@ -334,6 +340,14 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
     if not lo <= stature <= hi:
         raise NotAPersonError(
             f"not a standing person: stature {stature:.0f} mm is outside {lo:.0f}-{hi:.0f} mm"
+        )
+    ones, band = np.ones(len(z)), params.end_band * stature
+    top = _end_spread(vertices, ones, 2, float(z.max()) - band, float(z.max()))
+    bottom = _end_spread(vertices, ones, 2, float(z.min()), float(z.min()) + band)
+    if top > params.head_end_max_spread * bottom:
+        raise NotAPersonError(
+            f"not a standing person: its top end spreads {top:.0f} mm, wider than its bottom end ({bottom:.0f} mm): "
+            "upside down? (check --up)"
         )
     width = float(np.ptp(vertices[:, :2], axis=0).max())
     typical = _typical_width(vertices, params.width_bands)

@@ -54,6 +54,25 @@ def test_run_writes_sections_and_picture(tmp_path, average_path):
     img = mpimg.imread(out / "sections.png")
     assert img.shape[0] > 500 and img.shape[1] > 1000
     assert img[..., :3].std() > 0.05  # not blank
+    # a used folder: refused in one line, before any work, unless --overwrite
+    before = sorted(p.name for p in out.iterdir())
+    r = _run("run", average_path, "--out", out)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--overwrite" in r.stderr
+    assert sorted(p.name for p in out.iterdir()) == before
+    # with it, what the earlier run wrote goes first (a file of another subject, the
+    # picture this run skips); a file no run wrote stays
+    manifest = json.loads((out / ".scanblock-run.json").read_text())
+    assert "sections.png" in manifest["files"] and manifest["scan"] == str(average_path.resolve())
+    (out / "someone_else.smis").write_text("<smis/>")
+    (out / "notes.txt").write_text("mine")
+    manifest["files"].append("someone_else.smis")
+    (out / ".scanblock-run.json").write_text(json.dumps(manifest))
+    r = _run("run", average_path, "--out", out, "--overwrite", "--no-picture")
+    assert r.returncode == 0, r.stderr
+    left = {p.name for p in out.iterdir()}
+    assert "someone_else.smis" not in left and "sections.png" not in left
+    assert (out / "notes.txt").read_text() == "mine" and "landmarks.json" in left
+    assert "notes.txt" not in json.loads((out / ".scanblock-run.json").read_text())["files"]
 
 
 def test_info_reports_frame(average_path):
@@ -132,3 +151,15 @@ def test_cli_measure_writes_every_file(tmp_path, average_path):
     p = subprocess.run([sys.executable, "-m", "scanblock.cli", "measure", str(tmp_path / "nope.ply"),
                         "--json", str(tmp_path / "x.json")], capture_output=True, text=True)
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and not (tmp_path / "x.json").exists()
+
+
+def test_run_refuses_a_folder_of_other_files(tmp_path, average_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "thesis.tex").write_text("x")
+    r = _run("run", average_path, "--out", out)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "not empty" in r.stderr
+    assert [p.name for p in out.iterdir()] == ["thesis.tex"]
+    (tmp_path / "file").write_text("x")
+    r = _run("run", average_path, "--out", tmp_path / "file")
+    assert r.returncode == 2 and "not a folder" in r.stderr

@@ -136,3 +136,19 @@ def test_a_reader_that_stops_early_is_no_error():
     r = subprocess.run(f'"{sys.executable}" -m scanblock defaults | head -1; exit ${{PIPESTATUS[0]}}', shell=True,
                        capture_output=True, text=True, timeout=120, executable="/bin/bash")
     assert r.returncode == 0
+
+
+def test_an_upside_down_body_is_refused_not_measured(tmp_path, average_path):
+    """A wrong --up turns the body upside down: its feet end at the top is
+    refused (the detected frame puts it at the bottom)."""
+    m = trimesh.load(average_path, process=False)
+    m.vertices = m.vertices * [1.0, 1.0, -1.0]
+    m.faces = m.faces[:, ::-1]
+    path = tmp_path / "upside.ply"
+    m.export(path)
+    with pytest.raises(NotAPersonError, match="upside down"):
+        prepare_scan(path, up="+z")
+    assert prepare_scan(path).frame.up == "-z"
+    r = _cli("landmarks", path, "--up", "+z", "--json", tmp_path / "lm.json")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "upside down" in r.stderr
+    assert not (tmp_path / "lm.json").exists()
