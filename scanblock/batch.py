@@ -18,6 +18,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import glob
+import hashlib
 import multiprocessing as mp
 import io
 import json
@@ -125,13 +126,25 @@ def expand_inputs(inputs: list[str]) -> tuple[list[Path], list[tuple[str, str]]]
 
 
 def output_names(paths: list[Path]) -> list[str]:
-    """A distinct folder name per scan: its file stem, numbered when stems repeat."""
-    names, count = [], {}
+    """A distinct folder name per scan: its file stem, and where stems repeat,
+    the stem and a hash of the full path (the same name whatever the order)."""
+    count: dict[str, int] = {}
     for p in paths:
-        stem = p.stem
-        count[stem] = count.get(stem, 0) + 1
-        names.append(stem if count[stem] == 1 else f"{stem}__{count[stem]}")
-    return names
+        count[p.stem] = count.get(p.stem, 0) + 1
+    return [p.stem if count[p.stem] == 1 else
+            f"{p.stem}__{hashlib.sha1(str(p.resolve()).encode()).hexdigest()[:8]}" for p in paths]
+
+
+def _content_hash(path: Path) -> str:
+    """SHA-256 of a file's bytes, hex."""
+    h = hashlib.sha256()
+    try:
+        with open(path, "rb") as fh:
+            for chunk in iter(lambda: fh.read(1 << 20), b""):
+                h.update(chunk)
+    except OSError:  # unreadable: never taken as done; the worker reports the error
+        return ""
+    return h.hexdigest()
 
 
 @dataclass
@@ -154,16 +167,19 @@ class BatchSummary:
         return d
 
 
-def _options_stamp(options: BatchOptions) -> dict:
-    """The options a scan's outputs were made with, as JSON reads them back."""
-    return json.loads(json.dumps(asdict(options)))
+def _options_stamp(options: BatchOptions, source: Path) -> dict:
+    """What a scan's outputs were made from, as JSON reads it back: the options,
+    the input's full path and the SHA-256 of its bytes."""
+    return {**json.loads(json.dumps(asdict(options))), "source": str(source.resolve()),
+            "source_sha256": _content_hash(source)}
 
 
-def _finished(folder: Path, options: BatchOptions) -> dict | None:
-    """The measurements of a scan an earlier run finished with the same
-    options (None: not finished, unreadable, or made with other options)."""
+def _finished(folder: Path, stamp: dict) -> dict | None:
+    """The measurements of a scan an earlier run finished from the same input
+    with the same options (None: not finished, unreadable, another input, a
+    changed file or other options)."""
     try:
-        if json.loads((folder / "batch_options.json").read_text()) != _options_stamp(options):
+        if json.loads((folder / "batch_options.json").read_text()) != stamp:
             return None
         meas = json.loads((folder / "measurements.json").read_text())
     except (OSError, json.JSONDecodeError):
@@ -171,9 +187,9 @@ def _finished(folder: Path, options: BatchOptions) -> dict | None:
     return meas if isinstance(meas, dict) and isinstance(meas.get("measurements"), dict) else None
 
 
-def _write_scan(folder: Path, r: dict, options: BatchOptions) -> None:
+def _write_scan(folder: Path, r: dict, stamp: dict) -> None:
     name = folder.name
-    write_json(folder / "batch_options.json", _options_stamp(options))
+    write_json(folder / "batch_options.json", stamp)
     write_json(folder / "landmarks.json", r["landmarks"])
     write_text(folder / "measurements.csv", r["measurements_csv"])
     write_text(folder / f"{name}.smis", r["seamly2d"])
@@ -291,9 +307,10 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
     rows: dict[str, dict] = {}
     summary = BatchSummary(str(outd), workers=workers, scheduler=None if scheduler is None else str(scheduler))
     t0 = time.perf_counter()
-    todo = []
+    todo, stamps = [], {}
     for name, p in zip(names, paths):
-        meas = _finished(outd / name, options)
+        stamps[name] = _options_stamp(options, p)
+        meas = _finished(outd / name, stamps[name])
         if meas is not None:
             rows[name] = _row(name, str(p), "skipped", meas, ids)
             summary.scans.append({"name": name, "source": str(p), "status": "skipped", "error": "", "seconds": 0.0})
@@ -306,7 +323,7 @@ def run_batch(inputs: list[str], out: str | os.PathLike, workers: int | None = N
     for name, r in _results(todo, options, workers, scheduler):
         src = r["source"]
         if r["status"] == "ok":
-            _write_scan(outd / name, r, options)
+            _write_scan(outd / name, r, stamps[name])
             rows[name] = _row(name, src, "ok", r["measurements"], ids)
         else:
             rows[name] = _row(name, src, "error", None, ids)

@@ -6,6 +6,7 @@ import json
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -61,6 +62,33 @@ def test_rerun_skips_finished_scans(serial, scans):
     after = _rows(out)
     assert [r for r in after if r["status"] != "error"] == [
         {**r, "status": "skipped"} for r in csv.DictReader(before.splitlines()) if r["status"] == "ok"]
+
+
+def test_same_names_in_two_folders_never_mix_up_people(tmp_path, sample_paths):
+    """Two inputs called scan.ply: each keeps its own folder whatever the input
+    order, a rerun in the other order skips both and keeps each person's data
+    under their own path, and a replaced file is measured again."""
+    by = {p.stem: p for p in sample_paths}
+    a, b = tmp_path / "a" / "scan.ply", tmp_path / "b" / "scan.ply"
+    for f, src in ((a, by["female_thin"]), (b, by["female_average"])):
+        f.parent.mkdir()
+        shutil.copy(src, f)
+    out = tmp_path / "out"
+
+    def stature_by_source(summary):
+        rows = {r["source"]: r for r in _rows(out)}
+        return {Path(s["source"]).parent.name: float(rows[s["source"]]["stature_mm"]) for s in summary.scans}
+
+    first = run_batch([str(a), str(b)], out, workers=1, progress=False)
+    assert len({s["name"] for s in first.scans}) == 2 and all(s["status"] == "ok" for s in first.scans)
+    heights = stature_by_source(first)
+    again = run_batch([str(b), str(a)], out, workers=1, progress=False)
+    assert all(s["status"] == "skipped" for s in again.scans)
+    assert {s["source"]: s["name"] for s in again.scans} == {s["source"]: s["name"] for s in first.scans}
+    assert stature_by_source(again) == heights and heights["a"] != heights["b"]
+    shutil.copy(by["female_high_bmi"], a)  # replaced under the same name
+    third = run_batch([str(a), str(b)], out, workers=1, progress=False)
+    assert {Path(s["source"]).parent.name: s["status"] for s in third.scans} == {"a": "ok", "b": "skipped"}
 
 
 def test_rerun_with_other_options_processes_again(scans, tmp_path):
