@@ -244,6 +244,19 @@ def _one_thread():
         return contextlib.nullcontext()
 
 
+def _exit_with_parent(parent: int, every_s: float = 0.5) -> None:
+    """Worker initializer: a daemon thread ends the worker once the process
+    that started it is gone (a killed batch leaves no orphaned workers)."""
+    import threading
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(every_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="scanblock-parent-watch", daemon=True).start()
+
+
 def _results(todo: list[tuple[str, Path]], options: BatchOptions, workers: int, scheduler):
     """Yield (name, result) as scans finish, serially, on local processes or on Dask."""
     if scheduler is not None:
@@ -272,7 +285,8 @@ def _results(todo: list[tuple[str, Path]], options: BatchOptions, workers: int, 
 
     # fork where the platform has it: workers start at once with everything imported
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() and sys.platform == "linux" else "spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_exit_with_parent,
+                             initargs=(os.getpid(),)) as pool:
         futs = {pool.submit(process_scan, str(p), options): name for name, p in todo}
         for fut in done_first(futs):
             yield futs[fut], fut.result()

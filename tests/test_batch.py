@@ -158,3 +158,25 @@ def test_the_block_is_drafted_per_scan(serial, scans, tmp_path):
     run_batch([str(scans / "female_thin.ply")], tmp_path, workers=1, progress=False,
               options=BatchOptions(block_formats=()))
     assert not list((tmp_path / "female_thin").glob("block*"))
+
+
+def test_a_killed_batch_leaves_no_workers(scans, tmp_path):
+    """SIGKILL to the batch's own process: its workers notice and end."""
+    import signal
+    import time
+
+    psutil = pytest.importorskip("psutil")
+    code = ("from scanblock.batch import run_batch; "
+            f"run_batch([{str(scans)!r}], {str(tmp_path / 'out')!r}, workers=2, progress=False)")
+    main = subprocess.Popen([sys.executable, "-c", code])
+    proc = psutil.Process(main.pid)
+    deadline = time.time() + 60
+    kids = []
+    while time.time() < deadline and len(kids) < 2:
+        time.sleep(0.2)
+        kids = proc.children(recursive=True)
+    assert len(kids) >= 2, "the workers never started"
+    main.send_signal(signal.SIGKILL)
+    main.wait(timeout=30)
+    gone, alive = psutil.wait_procs(kids, timeout=10)
+    assert not alive, [p.pid for p in alive]
