@@ -35,12 +35,13 @@ def _add_landmark_options(p: argparse.ArgumentParser) -> None:
     _add_scan_options(p)
     _add_method_options(p)
     p.add_argument("--weight", type=float, help="body weight in kg for the BMI (default: from scan volume)")
+    p.add_argument("--strict", action="store_true", help="a warning or a missing value is an error (exit 2)")
 
 
 def _landmark_kwargs(args) -> dict:
     """The scan and method options of a landmark command, as keyword arguments."""
     return {"units": args.units, "up": args.up, "facing": args.facing, "config": args.config,
-            "overrides": args.set, "profile": args.profile, "weight_kg": args.weight}
+            "overrides": args.set, "profile": args.profile, "weight_kg": args.weight, "strict": args.strict}
 
 
 def _parser() -> argparse.ArgumentParser:

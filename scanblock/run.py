@@ -12,7 +12,7 @@ from pathlib import Path
 
 from landmarks import LandmarkResult, MeasurementSet, find_landmarks, measure
 from patterns import Block, BlockError, BlockOptions, draft_block
-from surfacing import ParameterError, prepare_scan
+from surfacing import ParameterError, ScanblockError, prepare_scan
 
 from .files import write_block_files, write_cad_files, write_measurement_files, BLOCK_FORMATS
 from .options import check_seam_allowance, check_weight, measurement_values, method_setup
@@ -21,9 +21,26 @@ from .run_folder import prepare_folder, record_run
 from .sections import sections_of, write_sections
 
 
+class StrictError(ScanblockError, ValueError):
+    """With ``strict``: a result that carries a warning or misses a value."""
+
+
+def _doubts(items: dict) -> list[str]:
+    """``id: first warning or missing reason`` of each doubtful landmark or measurement."""
+    return [f"{k}: {v.warnings[0] if v.warnings else v.missing_reason}" for k, v in items.items()
+            if v.warnings or not v.found]
+
+
+def check_strict(doubts: list[str], source) -> None:
+    """Raise :class:`StrictError` naming the first doubtful items, if any."""
+    if doubts:
+        more = f" (and {len(doubts) - 2} more)" if len(doubts) > 2 else ""
+        raise StrictError(f"{source}: --strict: {'; '.join(doubts[:2])}{more}")
+
+
 def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | None = None,
                   facing: str | None = None, config: str | None = None, overrides: list[str] = (),
-                  profile: str = "none", weight_kg: float | None = None) -> LandmarkResult:
+                  profile: str = "none", weight_kg: float | None = None, strict: bool = False) -> LandmarkResult:
     """Load a scan and find its landmarks (:func:`landmarks.find_landmarks`).
 
     Args:
@@ -33,6 +50,8 @@ def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | N
         overrides: ``group.name=value`` parameter overrides.
         profile: the correction profile (none, study, anny or a TOML file).
         weight_kg: body weight for the BMI (None: from the scan volume).
+        strict: a landmark with a warning, or missing, is an error
+            (:class:`StrictError`), for pipelines that must not guess.
 
     Raises:
         surfacing.ScanblockError subclasses on user errors (bad parameters included).
@@ -40,7 +59,10 @@ def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | N
     params, prof = method_setup(config, overrides, profile)
     check_weight(weight_kg)
     scan = prepare_scan(path, units=units, up=up, facing=facing)
-    return find_landmarks(scan, params, prof, weight_kg)
+    res = find_landmarks(scan, params, prof, weight_kg)
+    if strict:
+        check_strict(_doubts(res.landmarks), path)
+    return res
 
 
 def run_measure(path: str | os.PathLike, **kwargs) -> tuple[LandmarkResult, MeasurementSet]:
@@ -51,7 +73,10 @@ def run_measure(path: str | os.PathLike, **kwargs) -> tuple[LandmarkResult, Meas
         **kwargs: as for :func:`run_landmarks`.
     """
     res = run_landmarks(path, **kwargs)
-    return res, measure(res)
+    ms = measure(res)
+    if kwargs.get("strict"):
+        check_strict(_doubts(ms.measurements), path)
+    return res, ms
 
 
 def draft_or_warn(ms: MeasurementSet, subject: str) -> tuple[Block | None, list[str]]:
@@ -120,6 +145,8 @@ def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: floa
     prepare_folder(d, overwrite)
     res, ms = run_measure(scan, **scan_kwargs)
     block, warnings = draft_or_warn(ms, subject)
+    if scan_kwargs.get("strict"):
+        check_strict(warnings, scan)
     files = write_sections(sections_of(res), d, picture=picture)
     files += write_cad_files(res, d, ["json", "csv"])
     files += write_measurement_files(ms, d, subject)

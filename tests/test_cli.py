@@ -163,3 +163,18 @@ def test_run_refuses_a_folder_of_other_files(tmp_path, average_path):
     (tmp_path / "file").write_text("x")
     r = _run("run", average_path, "--out", tmp_path / "file")
     assert r.returncode == 2 and "not a folder" in r.stderr
+
+
+def test_strict_makes_a_warning_an_error(tmp_path, sample_paths):
+    """--strict: the heavy sample's front neck warning (sought again above the
+    drop limit) fails the command before any file is written; a clean sample passes."""
+    by = {p.stem: p for p in sample_paths}
+    r = _run("landmarks", by["female_high_bmi"], "--strict", "--json", tmp_path / "h.json")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert "--strict: front_neck: the first front neck point" in r.stderr
+    assert not (tmp_path / "h.json").exists()
+    r = _run("run", by["female_high_bmi"], "--strict", "--out", tmp_path / "run")
+    assert r.returncode == 2 and not (tmp_path / "run").exists()
+    r = _run("landmarks", by["female_average"], "--strict", "--json", tmp_path / "a.json")
+    assert r.returncode == 0, r.stderr
+    assert not any(v["warnings"] for v in json.loads((tmp_path / "a.json").read_text())["details"].values())
