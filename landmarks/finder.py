@@ -66,6 +66,7 @@ class LandmarkResult:
             "corrections": [{"landmark": c.landmark, "group": c.group, "offset_mm": list(c.offset_mm),
                              "note": c.note} for c in self.corrections],
             "stature_mm": self.scan.stature,
+            "warnings": list(self.scan.report.warnings),
             "parameters": self.params.to_dict(),
         }
 

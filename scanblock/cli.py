@@ -244,6 +244,8 @@ def _cmd_landmarks(args) -> int:
     from .run import run_landmarks
 
     res = run_landmarks(args.scan, **_landmark_kwargs(args))
+    for w in res.scan.report.warnings:
+        print(f"scanblock: warning: {w}", file=sys.stderr)
     data = res.to_dict()
     csv = res.to_csv()
     if args.json:
@@ -286,6 +288,8 @@ def _cmd_measure(args) -> int:
     from .run import run_measure
 
     res, ms = run_measure(args.scan, **_landmark_kwargs(args))
+    for w in res.scan.report.warnings:
+        print(f"scanblock: warning: {w}", file=sys.stderr)
     data = ms.to_dict()
     data["landmarks"] = res.to_dict()
     outputs = [(args.json, lambda f: write_json(f, data)), (args.csv, lambda f: write_text(f, ms.to_csv())),

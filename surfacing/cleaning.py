@@ -56,6 +56,7 @@ class CleaningReport:
     floor_removed: int = 0
     floor_height: float | None = None
     notes: tuple[str, ...] = field(default=())
+    warnings: tuple[str, ...] = field(default=())
 
     def to_dict(self) -> dict:
         """Plain JSON-ready dict."""
@@ -67,6 +68,7 @@ class CleaningReport:
             "floor_removed": self.floor_removed,
             "floor_height": self.floor_height,
             "notes": list(self.notes),
+            "warnings": list(self.warnings),
         }
 
 

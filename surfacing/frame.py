@@ -39,6 +39,12 @@ class FrameParams(Params):
             spread tells the feet (wide: two feet) from the head top (a small cap).
         end_spread_ratio: the feet end's spread must exceed the other end's by
             this factor to decide the up direction; else the area centroid decides.
+        sole_band, sole_cell_mm: the soles are the lowest point of each
+            ``sole_cell_mm`` cell of the footprint of the bottom ``sole_band``
+            of stature (:func:`sole_tilt_deg`).
+        max_sole_tilt_deg: soles lying in a plane tilted more than this from
+            the floor warn that the scan may not stand upright (the up axis is
+            one of the scan's axes; a tilted body moves every landmark).
         head_end_max_spread: the canonical body's top ``end_band`` may spread at
             most this fraction of its bottom one's (points weighing equally):
             wider, the head is at the bottom (an upside-down body, as a wrong
@@ -60,6 +66,9 @@ class FrameParams(Params):
     end_band: float = param(0.04, gt=0.0, le=0.2)
     end_spread_ratio: float = param(1.5, ge=1.0, le=10.0)
     head_end_max_spread: float = param(1.0, gt=0.0, le=10.0)
+    sole_band: float = param(0.04, gt=0.0, le=0.2)
+    sole_cell_mm: float = param(10.0, gt=0.0, le=100.0)
+    max_sole_tilt_deg: float = param(7.0, gt=0.0, le=45.0)
     width_bands: int = param(20, ge=3, le=200)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
     leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
@@ -366,3 +375,24 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
         if np.any(gaps[centre] > params.leg_gap_mm):
             return
     raise NotAPersonError("not a standing person: no two separate legs found")
+
+
+def sole_tilt_deg(vertices: np.ndarray, params: FrameParams = FrameParams()) -> float:
+    """Angle between the floor and the plane of the soles of canonical
+    ``vertices`` (the plane fitted to the lowest point of each footprint cell,
+    refitted five times to the cells at or below its 60th residual
+    percentile, so toes and insteps curving up do not tilt it), degrees."""
+    z = vertices[:, 2]
+    feet = vertices[z < z.min() + params.sole_band * (z.max() - z.min())]
+    keys, inv = np.unique(np.floor(feet[:, :2] / params.sole_cell_mm).astype(np.int64), axis=0, return_inverse=True)
+    if len(keys) < 3:
+        return 0.0
+    low = np.full(len(keys), np.inf)
+    np.minimum.at(low, inv.ravel(), feet[:, 2])
+    a = np.column_stack([(keys + 0.5) * params.sole_cell_mm, np.ones(len(keys))])
+    keep = np.ones(len(keys), dtype=bool)
+    for _ in range(5):
+        coef = np.linalg.lstsq(a[keep], low[keep], rcond=None)[0]
+        r = low - a @ coef
+        keep = r <= np.percentile(r, 60)
+    return float(np.degrees(np.arctan(np.hypot(coef[0], coef[1]))))

@@ -11,7 +11,7 @@ import numpy as np
 from .cleaning import (CleaningParams, CleaningReport, compact, edge_defects, point_spacing, remove_floor,
                        remove_invalid, remove_stray)
 from .errors import EmptyScanError
-from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross
+from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross, sole_tilt_deg
 from .loading import RawScan, load_scan
 from .params import Params, nested, param, span
 from .reconstruct import ReconstructParams, mesh_from_cloud
@@ -212,6 +212,11 @@ def prepare_scan(
     canon, ccross = canonical(frame)
     if params.check_person:
         check_person(canon, params.frame)
+    warnings: list[str] = []
+    tilt = sole_tilt_deg(canon, params.frame)
+    if tilt > params.frame.max_sole_tilt_deg:
+        warnings.append(f"the soles lie {tilt:.0f} deg off the floor: the scan may not stand upright "
+                        "(a tilted body moves every landmark)")
     n_cloud = 0
     rp = params.reconstruct
     if f is not None and rp.enabled and rp.meshes != "never":
@@ -236,6 +241,7 @@ def prepare_scan(
         floor_removed=n_floor,
         floor_height=floor_z,
         notes=tuple(notes),
+        warnings=tuple(warnings),
     )
     return Scan(vertices=canon, faces=f, frame=frame, report=report, source=raw.path, params=params,
                 face_cross=ccross, cloud_points=n_cloud)

@@ -152,3 +152,23 @@ def test_an_upside_down_body_is_refused_not_measured(tmp_path, average_path):
     r = _cli("landmarks", path, "--up", "+z", "--json", tmp_path / "lm.json")
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "upside down" in r.stderr
     assert not (tmp_path / "lm.json").exists()
+
+
+def test_a_tilted_body_warns_and_an_upright_one_does_not(tmp_path, average_path):
+    """The average sample tilted 10 deg about x (forward) and about y (sideways):
+    the sole plane says so; upright, no warning (its soles lie 0.6 deg off)."""
+    from surfacing.frame import FrameParams, sole_tilt_deg
+
+    m = trimesh.load(average_path, process=False)
+    upright = prepare_scan(average_path)
+    assert upright.report.warnings == () and sole_tilt_deg(upright.vertices) < 1.5
+    for axis in ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]):
+        t = m.copy()
+        t.apply_transform(trimesh.transformations.rotation_matrix(np.radians(10.0), axis))
+        t.export(tmp_path / "tilted.ply")
+        scan = prepare_scan(tmp_path / "tilted.ply")
+        assert 8.5 < sole_tilt_deg(scan.vertices) < 11.0
+        assert len(scan.report.warnings) == 1 and "upright" in scan.report.warnings[0]
+    assert FrameParams().max_sole_tilt_deg < 8.5
+    r = _cli("landmarks", tmp_path / "tilted.ply", "--strict", "--json", tmp_path / "t.json")
+    assert r.returncode == 2 and "--strict: scan: the soles lie" in r.stderr and not (tmp_path / "t.json").exists()
