@@ -307,6 +307,11 @@ def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> Periodi
     if n < 4:
         raise ParameterError("a closed curve needs at least 4 points")
     seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
+    if not np.isfinite(seg).all():
+        raise ParameterError("a closed curve needs finite points")
+    spread = np.linalg.svd(pts - pts.mean(axis=0), compute_uv=False)
+    if spread[-1] <= 1e-9 * spread[0] or np.ptp(pts, axis=0).max() < 1e-6:  # coincident or collinear
+        raise ParameterError("a closed curve needs points that span an area")
     med = fast_median(seg)
     step = med if med > 0 else float(seg.mean() + 1e-12)
     sigma = max(estimate_noise(pts, True, params.noise_scale_mm, params.noise_correlation_mm),
