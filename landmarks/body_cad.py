@@ -19,7 +19,6 @@ from surfacing import CadCurve, CadDocument, CadMesh, CadPoint, CadSurface, Plan
 from surfacing.params import Params, nested, param
 from surfacing.surface import MIN_SECTIONS, BSplineSurface, SurfaceParams, surface_between
 
-from .armscye import temporary_axilla
 from .finder import LandmarkResult
 
 #: Rhino layer of each landmark (by ID prefix).
@@ -76,9 +75,8 @@ def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfacePara
             n = np.asarray(c.plane.normal)
             cuts.append(Plane.make(c.plane.origin, n if n[0] * sign > 0 else -n, (0.0, 0.0, 1.0)))
     # where the arm separates from the torso (the study's axilla), not the crease above it
-    ax = [a[2] for a in (temporary_axilla(result.body, s, result.params.armscye) for s in ("left", "right"))
-          if a is not None] if result.body is not None else []
-    ax = ax or [lm[f"axilla_{s}"].position[2] for s in ("left", "right") if lm[f"axilla_{s}"].found]
+    ax = list(result.temporary_axilla_z.values()) or [
+        lm[f"axilla_{s}"].position[2] for s in ("left", "right") if lm[f"axilla_{s}"].found]
     cut_z = (min(ax) if ax else top) - p.arm_cut_below_axilla_mm
     out["torso"] = surface_between(scan, scan.crotch_height, top, tuple(cuts), p.surface, label="torso",
                                    cut_from_z=cut_z)

@@ -35,6 +35,8 @@ class LandmarkResult:
     params: LandmarkParams = field(default_factory=LandmarkParams)
     timings: dict[str, float] = field(default_factory=dict)
     body: Body | None = None
+    #: Height of each side's temporary axilla, where the arm separates from the torso (mm).
+    temporary_axilla_z: dict[str, float] = field(default_factory=dict)
 
     def position(self, lid: str, frame: str = "canonical") -> np.ndarray | None:
         """A landmark's position, canonical mm or in the scan's own frame."""
@@ -116,7 +118,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         if c is not None:
             curves[name] = c
     t["neck"] = time.perf_counter()
-    ax_z = []
+    ax_z: dict[str, float] = {}
     ax_x: dict[str, float | None] = {"left": None, "right": None}
     gaps: list[float] = []
     for side in ("left", "right"):
@@ -127,10 +129,10 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
         if r.arm_gap_mm is not None:
             gaps.append(r.arm_gap_mm)
         if r.temporary_axilla is not None:
-            ax_z.append(r.temporary_axilla[2])
+            ax_z[side] = float(r.temporary_axilla[2])
             ax_x[side] = float(r.temporary_axilla[0])
     t["armscye"] = time.perf_counter()
-    axilla_z = float(np.mean(ax_z)) if ax_z else params.armscye.fallback_axilla_fraction * scan.stature
+    axilla_z = float(np.mean(list(ax_z.values()))) if ax_z else params.armscye.fallback_axilla_fraction * scan.stature
     w = find_waist(body, axilla_z, params.waist, tol)
     lm.update(w.landmarks)
     if w.waistline is not None:
@@ -161,7 +163,7 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}
     keys = list(t)
     timings = {k: t[k] - t[keys[i - 1]] for i, k in enumerate(keys) if i}
-    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings, body)
+    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings, body, ax_z)
 
 
 def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: LandmarkParams, neck: NeckResult,

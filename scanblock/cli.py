@@ -38,6 +38,12 @@ def _add_landmark_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--strict", action="store_true", help="a warning or a missing value is an error (exit 2)")
 
 
+def _warn_scan(res) -> None:
+    """Print the scan's own warnings (a tilted body...) on standard error."""
+    for w in res.scan.report.warnings:
+        print(f"scanblock: warning: {w}", file=sys.stderr)
+
+
 def _landmark_kwargs(args) -> dict:
     """The scan and method options of a landmark command, as keyword arguments."""
     return {"units": args.units, "up": args.up, "facing": args.facing, "config": args.config,
@@ -244,8 +250,7 @@ def _cmd_landmarks(args) -> int:
     from .run import run_landmarks
 
     res = run_landmarks(args.scan, **_landmark_kwargs(args))
-    for w in res.scan.report.warnings:
-        print(f"scanblock: warning: {w}", file=sys.stderr)
+    _warn_scan(res)
     data = res.to_dict()
     csv = res.to_csv()
     if args.json:
@@ -288,8 +293,7 @@ def _cmd_measure(args) -> int:
     from .run import run_measure
 
     res, ms = run_measure(args.scan, **_landmark_kwargs(args))
-    for w in res.scan.report.warnings:
-        print(f"scanblock: warning: {w}", file=sys.stderr)
+    _warn_scan(res)
     data = ms.to_dict()
     data["landmarks"] = res.to_dict()
     outputs = [(args.json, lambda f: write_json(f, data)), (args.csv, lambda f: write_text(f, ms.to_csv())),

@@ -42,6 +42,9 @@ class FrameParams(Params):
         sole_band, sole_cell_mm: the soles are the lowest point of each
             ``sole_cell_mm`` cell of the footprint of the bottom ``sole_band``
             of stature (:func:`sole_tilt_deg`).
+        sole_fit_rounds, sole_fit_percentile: the sole plane is refitted this
+            many times to the cells whose residual is at or below this
+            percentile, so toes and insteps curving up do not tilt it.
         max_sole_tilt_deg: soles lying in a plane tilted more than this from
             the floor warn that the scan may not stand upright (the up axis is
             one of the scan's axes; a tilted body moves every landmark).
@@ -68,6 +71,8 @@ class FrameParams(Params):
     head_end_max_spread: float = param(1.0, gt=0.0, le=10.0)
     sole_band: float = param(0.04, gt=0.0, le=0.2)
     sole_cell_mm: float = param(10.0, gt=0.0, le=100.0)
+    sole_fit_rounds: int = param(5, ge=1, le=50)
+    sole_fit_percentile: float = param(60.0, gt=0.0, le=100.0)
     max_sole_tilt_deg: float = param(7.0, gt=0.0, le=45.0)
     width_bands: int = param(20, ge=3, le=200)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
@@ -380,8 +385,8 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
 def sole_tilt_deg(vertices: np.ndarray, params: FrameParams = FrameParams()) -> float:
     """Angle between the floor and the plane of the soles of canonical
     ``vertices`` (the plane fitted to the lowest point of each footprint cell,
-    refitted five times to the cells at or below its 60th residual
-    percentile, so toes and insteps curving up do not tilt it), degrees."""
+    refitted ``sole_fit_rounds`` times to the cells at or below the
+    ``sole_fit_percentile`` of its residuals), degrees."""
     z = vertices[:, 2]
     feet = vertices[z < z.min() + params.sole_band * (z.max() - z.min())]
     keys, inv = np.unique(np.floor(feet[:, :2] / params.sole_cell_mm).astype(np.int64), axis=0, return_inverse=True)
@@ -391,8 +396,8 @@ def sole_tilt_deg(vertices: np.ndarray, params: FrameParams = FrameParams()) -> 
     np.minimum.at(low, inv.ravel(), feet[:, 2])
     a = np.column_stack([(keys + 0.5) * params.sole_cell_mm, np.ones(len(keys))])
     keep = np.ones(len(keys), dtype=bool)
-    for _ in range(5):
+    for _ in range(params.sole_fit_rounds):
         coef = np.linalg.lstsq(a[keep], low[keep], rcond=None)[0]
         r = low - a @ coef
-        keep = r <= np.percentile(r, 60)
+        keep = r <= np.percentile(r, params.sole_fit_percentile)
     return float(np.degrees(np.arctan(np.hypot(coef[0], coef[1]))))
