@@ -46,8 +46,10 @@ class WaistParams(Params, group="waist"):
         midline_x_mm: the back and front centre points are read where the
             section crosses the mid-sagittal plane x = this, mm.
         recess: "back_plane": the back waist is the deepest point below the
-            plane resting on buttocks and shoulder blades; "minimum": the
-            least posterior point of the back centre profile.
+            plane resting on buttocks and shoulder blades; "back_hull": the
+            deepest point below the back of the profile's convex hull (any of
+            its back-facing edges); "minimum": the least posterior point of
+            the back centre profile.
         back_plane_min_cos: hull edges whose outward normal points backward
             by more than this cosine can be the back plane.
         min_sections: fewer waist sections crossing the mid-sagittal plane
@@ -68,7 +70,7 @@ class WaistParams(Params, group="waist"):
     height_fraction: tuple[float, float] = span((0.52, 0.70), ge=0.0, le=1.0)
     profile_floor_fraction: float = param(0.45, ge=0.0, le=1.0)
     midline_x_mm: float = param(0.0, ge=-100.0, le=100.0)
-    recess: str = param("back_plane", choices=("back_plane", "minimum"))
+    recess: str = param("back_plane", choices=("back_plane", "back_hull", "minimum"))
     back_plane_min_cos: float = param(0.5, ge=0.0, lt=1.0)
     min_sections: int = param(8, ge=4, le=200)
     profile_outlier_mm: float = param(20.0, gt=0.0, le=1000.0)

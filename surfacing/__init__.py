@@ -13,6 +13,7 @@ from .errors import (
     ScanblockError,
     EmptyScanError,
     NotAPersonError,
+    SparseScanError,
     ParameterError,
     ScanError,
     ScanNotFoundError,
@@ -57,7 +58,7 @@ from .slicing import Chains, slab_points, slice_mesh
 __all__ = [
     "Chains", "CleaningParams", "CleaningReport", "ClosedCurve", "CorruptScanError",
     "EmptyScanError", "FitParams", "Frame", "FrameParams", "Loop", "MESH_FORMATS",
-    "NotAPersonError", "OpenCurve", "POINT_FORMATS", "ParameterError", "Plane", "RawScan",
+    "NotAPersonError", "SparseScanError", "OpenCurve", "POINT_FORMATS", "ParameterError", "Plane", "RawScan",
     "Scan", "ScanError", "ScanNotFoundError", "ScanParams", "Section", "SectionCurve",
     "SectionParams", "UNIT_SCALE", "UnknownFormatError", "body_sections", "close_chains",
     "detect_frame", "estimate_noise", "horizontal_sections", "load_scan", "plane_section",

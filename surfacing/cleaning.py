@@ -20,6 +20,10 @@ class CleaningParams(Params):
             the largest component's area is stray (noise, eyes, floating bits).
         stray_point_fraction: the same for point-cloud clusters, by point count.
         cluster_voxel_mm: voxel edge used to cluster point clouds into components, mm.
+        outlier_spacings: a cloud point whose ``outlier_neighbours``-th
+            nearest neighbour lies further than this many times the median of
+            that distance is an outlier, removed before clustering (0: none).
+        outlier_neighbours: see ``outlier_spacings``.
         floor_search_mm: height above the lowest point searched for a platform, mm.
         floor_tolerance_mm: geometry within this height of the platform plane is
             removed with it, mm.
@@ -31,18 +35,28 @@ class CleaningParams(Params):
             largest extent in this range (mm, cm or m) sets the voxel size's units.
         fallback_voxels_per_extent: when no unit fits, the voxel is the
             cloud's largest extent divided by this.
+        hole_fill_max_mm: a mesh hole whose rim is at most this long is
+            closed by a fan of triangles before sectioning (0: none), mm;
+            larger holes are bridged per section.
+        max_open_holes: more holes than this left open (after the small
+            ones are closed) give a scan warning: scattered defects, not the
+            few occlusion holes of a booth scanner.
     """
 
     stray_area_fraction: float = param(0.005, ge=0.0, le=1.0)
     stray_point_fraction: float = param(0.005, ge=0.0, le=1.0)
     cluster_voxel_mm: float = param(12.0, ge=0.1, le=1000.0)
-    floor_search_mm: float = param(60.0, ge=0.0, le=1000.0)
+    outlier_spacings: float = param(3.0, ge=0.0, le=1000.0)
+    outlier_neighbours: int = param(8, ge=1, le=100)
+    floor_search_mm: float = param(150.0, ge=0.0, le=1000.0)
     floor_tolerance_mm: float = param(4.0, ge=0.0, le=200.0)
     floor_min_area_mm2: float = param(1.5e5, ge=0.0, le=1e8)
     floor_normal_z: float = param(0.95, ge=0.0, le=1.0)
     floor_bin_mm: float = param(2.0, ge=0.1, le=100.0)
     unit_guess_range_mm: tuple[float, float] = span((1200.0, 2600.0), gt=0.0, le=1e5)
     fallback_voxels_per_extent: float = param(150.0, ge=1.0, le=1e4)
+    hole_fill_max_mm: float = param(250.0, ge=0.0, le=1e4)
+    max_open_holes: int = param(20, ge=0, le=1_000_000)
 
 
 @dataclass(frozen=True)
@@ -164,12 +178,36 @@ def remove_stray(vertices: np.ndarray, faces: np.ndarray | None, params: Cleanin
         size = np.bincount(label[faces[:, 0]], weights=area, minlength=label.max() + 1)
         keep_comp = size >= params.stray_area_fraction * size.max()
     else:
+        n0 = len(vertices)
+        vertices = remove_outliers(vertices, params)
+        n_out = n0 - len(vertices)
         label = point_clusters(vertices, _voxel_in_units(vertices, params))
         size = np.bincount(label).astype(float)
         keep_comp = size >= params.stray_point_fraction * size.max()
     keep_v = keep_comp[label]
     v, f, cr = compact(vertices, faces, keep_v, cross if faces is None else cr)
+    if faces is None:
+        return v, f, cr, int((~keep_comp).sum()) + n_out, int((~keep_v).sum()) + n_out
     return v, f, cr, int((~keep_comp).sum()), int((~keep_v).sum())
+
+
+def remove_outliers(points: np.ndarray, params: CleaningParams) -> np.ndarray:
+    """The cloud without its isolated points (``params.outlier_spacings``).
+
+    Args:
+        points: (n, 3) float cloud.
+        params: the thresholds.
+
+    Returns:
+        (k, 3) float: the points kept, in their order.
+    """
+    k = params.outlier_neighbours
+    if params.outlier_spacings <= 0 or len(points) <= k + 1:
+        return points
+    from scipy.spatial import cKDTree
+
+    d = cKDTree(points).query(points, k=k + 1)[0][:, k]
+    return points[d <= params.outlier_spacings * np.median(d)]
 
 
 def _voxel_in_units(points: np.ndarray, params: CleaningParams) -> float:

@@ -42,5 +42,9 @@ class EmptyScanError(ScanError, ValueError):
     """The file parsed but holds no usable vertices."""
 
 
+class SparseScanError(ScanError, ValueError):
+    """A point cloud too sparse or broken to mesh whole (a limb would be lost)."""
+
+
 class NotAPersonError(ScanError, ValueError):
     """The geometry is not a standing person (a cube, a sphere, a head only...)."""

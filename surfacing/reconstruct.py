@@ -62,6 +62,11 @@ class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"
             neighbours'.
         merge_voxels: a cloud denser than the grid is first merged to the
             centroids of cubes this many grid edges wide (0: never).
+        max_uncovered_fraction: a cloud more of whose points than this lie
+            over ``uncovered_voxels`` grid edges from the meshed surface is too
+            sparse to mesh (a limb left out): an error, not landmarks on part
+            of a body.
+        uncovered_voxels: see ``max_uncovered_fraction``.
     """
 
     enabled: bool = param(True)
@@ -78,6 +83,8 @@ class ReconstructParams(Params, relations=(("min_voxel_mm", "<=", "max_voxel_mm"
     field_neighbours: int = param(6, ge=1, le=200)
     band_voxels: int = param(2, ge=1, le=50)
     orient_iterations: int = param(10, ge=0, le=1000)
+    max_uncovered_fraction: float = param(0.01, ge=0.0, le=1.0)
+    uncovered_voxels: float = param(4.0, gt=0.0, le=100.0)
     merge_voxels: float = param(1.0, ge=0.0, le=10.0)
 
 

@@ -10,7 +10,8 @@ import numpy as np
 
 from .cleaning import (CleaningParams, CleaningReport, compact, edge_defects, point_spacing, remove_floor,
                        remove_invalid, remove_stray)
-from .errors import EmptyScanError
+from .errors import EmptyScanError, SparseScanError
+from .holes import count_holes, fill_small_holes
 from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross, sole_tilt_deg
 from .loading import RawScan, load_scan
 from .params import Params, nested, param, span
@@ -143,6 +144,23 @@ def _horizontal_points(points: np.ndarray, idx: np.ndarray, normal_z: float,
     return out
 
 
+def _uncovered(cloud: np.ndarray, meshed: np.ndarray, h: float, rp: ReconstructParams) -> str:
+    """What of ``cloud`` the ``meshed`` vertices leave out, in words, if more
+    than ``rp.max_uncovered_fraction`` of it (a sample of at most 20,000
+    points) lies over ``rp.uncovered_voxels`` grid edges ``h`` from them;
+    else ""."""
+    from scipy.spatial import cKDTree
+
+    sample = cloud[:: max(1, len(cloud) // 20000)]
+    dist = cKDTree(meshed).query(sample, distance_upper_bound=rp.uncovered_voxels * h)[0]
+    out = ~np.isfinite(dist)
+    if out.mean() <= rp.max_uncovered_fraction:
+        return ""
+    z = sample[out, 2]
+    return (f"{100 * out.mean():.0f} % of its points (at heights {z.min():.0f}-{z.max():.0f} mm) lie over "
+            f"{rp.uncovered_voxels * h:.0f} mm from the meshed surface")
+
+
 def _extent_text(extent: np.ndarray) -> str:
     """A bounding box's size in words, for messages."""
     return " x ".join(f"{e:.3g}" for e in extent) + " (scan units)"
@@ -218,21 +236,40 @@ def prepare_scan(
         warnings.append(f"the soles lie {tilt:.0f} deg off the floor: the scan may not stand upright "
                         "(a tilted body moves every landmark)")
     n_cloud = 0
+    if f is not None:
+        canon, f, n_holes = fill_small_holes(canon, f, params.cleaning.hole_fill_max_mm)
+        if n_holes:
+            ccross = face_cross(canon, f)
+            notes.append(f"{n_holes} small holes closed (rims of at most {params.cleaning.hole_fill_max_mm:g} mm)")
+        n_left, n_rim = count_holes(f)
+        if n_left > params.cleaning.max_open_holes:
+            warnings.append(f"the mesh has {n_left} holes left open ({n_rim} open edges): sections across "
+                            "them are bridged, and landmarks near them may be off")
     rp = params.reconstruct
+    mesh_kept = None
     if f is not None and rp.enabled and rp.meshes != "never":
         n_open, n_nonmanifold = edge_defects(f)
         if rp.meshes == "always" or (n_nonmanifold > 0 and n_open <= rp.max_open_edges):
             # a closed mesh that crosses itself breaks its sections into
             # fragments; its vertices are meshed again as a cloud is (holes
             # are bridged better per section)
-            notes.append(f"mesh with {n_open} open and {n_nonmanifold} non-manifold edges "
-                         "meshed again from its vertices")
+            mesh_kept = (canon, f, ccross, f"mesh with {n_open} open and {n_nonmanifold} non-manifold edges")
             f = None
     if f is None and rp.enabled:
-        n_cloud = len(canon)
-        canon, f, h = mesh_from_cloud(canon, point_spacing(canon), rp)
-        ccross = face_cross(canon, f)
-        notes.append(f"point cloud of {n_cloud} points meshed on a {h:.1f} mm grid ({len(canon)} vertices)")
+        cloud = canon
+        canon, f, h = mesh_from_cloud(cloud, point_spacing(cloud), rp)
+        lost = _uncovered(cloud, canon, h, rp)
+        if lost and mesh_kept is None:
+            raise SparseScanError(f"{raw.path or 'scan'}: the point cloud is too sparse to mesh whole: {lost}")
+        if lost:  # too sparse to mesh again: the scanner's own mesh is sectioned as it is
+            canon, f, ccross, what = mesh_kept
+            warnings.append(f"{what} sectioned as it is: its vertices are too sparse to mesh again ({lost})")
+        else:
+            n_cloud = len(cloud)
+            ccross = face_cross(canon, f)
+            if mesh_kept is not None:
+                notes.append(f"{mesh_kept[3]} meshed again from its vertices")
+            notes.append(f"point cloud of {n_cloud} points meshed on a {h:.1f} mm grid ({len(canon)} vertices)")
     report = CleaningReport(
         invalid_vertices=n_bad,
         degenerate_faces=n_deg,

@@ -109,21 +109,40 @@ def test_body_cloud_is_meshed_and_its_landmarks_match(average_path, tmp_path):
         assert 10.0 <= res.landmarks[f"axilla_{side}"].position[2] - truth[2] <= 35.0, side
 
 
+def _with_fin(v, f) -> trimesh.Trimesh:
+    """The closed mesh with a closed fin (two faces back to back) on its first
+    face's first edge: one non-manifold edge, no hole."""
+    a, b, p = f[0, 0], f[0, 1], len(v)
+    return trimesh.Trimesh(np.vstack([v, v[f[0]].mean(axis=0) + [0.0, 0.0, 5.0]]),
+                           np.vstack([f, [[a, b, p], [b, a, p]]]), process=False)
+
+
 def test_a_closed_mesh_that_crosses_itself_is_meshed_again_one_with_holes_is_not(average_path, tmp_path):
     from surfacing import ReconstructParams, ScanParams
 
     m = trimesh.load(average_path, process=False)
-    f = np.asarray(m.faces)
-    # a closed fin (two faces back to back) on one edge of the closed surface: a non-manifold edge, no hole
-    a, b, p = f[0, 0], f[0, 1], len(m.vertices)
-    fin = trimesh.Trimesh(np.vstack([m.vertices, m.vertices[f[0]].mean(axis=0) + [0.0, 0.0, 5.0]]),
-                          np.vstack([f, [[a, b, p], [b, a, p]]]), process=False)
-    fin.export(tmp_path / "fin.ply")
-    s = prepare_scan(tmp_path / "fin.ply")
+    # subdivided once, its vertices are dense enough to mesh again
+    dense = _with_fin(*trimesh.remesh.subdivide(m.vertices, m.faces))
+    dense.export(tmp_path / "dense_fin.ply")
+    s = prepare_scan(tmp_path / "dense_fin.ply")
     assert any("0 open and 1 non-manifold edges meshed again" in n for n in s.report.notes)
-    assert s.cloud_points == len(m.vertices) + 1
+    assert s.cloud_points == len(dense.vertices) and not s.report.warnings
+    assert s.vertices[:, 2].min() < 5.0  # the feet are still there
+    # the sample's own vertices are too sparse on the legs: its mesh is sectioned as it is, with a warning
+    fin = _with_fin(np.asarray(m.vertices), np.asarray(m.faces))
+    fin.export(tmp_path / "fin.ply")
+    sparse = prepare_scan(tmp_path / "fin.ply")
+    assert sparse.cloud_points == 0 and len(sparse.faces) == len(fin.faces)
+    assert any("too sparse to mesh again" in w for w in sparse.report.warnings)
     never = prepare_scan(tmp_path / "fin.ply", params=ScanParams(reconstruct=ReconstructParams(meshes="never")))
     assert never.cloud_points == 0 and not any("meshed again" in n for n in never.report.notes)
-    # a hole as well: sectioned as it is (holes are bridged per section)
-    trimesh.Trimesh(fin.vertices, fin.faces[2:], process=False).export(tmp_path / "holed.ply")
+    # a large hole as well (a rim over hole_fill_max_mm): sectioned as it is (bridged per section)
+    c = fin.triangles_center
+    big = np.linalg.norm(c - c[0], axis=1) < 80.0
+    trimesh.Trimesh(fin.vertices, fin.faces[~big], process=False).export(tmp_path / "holed.ply")
     assert prepare_scan(tmp_path / "holed.ply").cloud_points == 0
+    # a small hole is closed first: the mesh is then closed, with its fin
+    trimesh.Trimesh(dense.vertices, np.delete(dense.faces, [1000, 1001], axis=0),
+                    process=False).export(tmp_path / "small_hole.ply")
+    small = prepare_scan(tmp_path / "small_hole.ply")
+    assert small.cloud_points > 0 and any("1 small holes closed" in n for n in small.report.notes)
