@@ -15,6 +15,7 @@ from .params import (
     ArmscyeParams,
     BackParams,
     BustParams,
+    CheckParams,
     LandmarkParams,
     MeasureParams,
     NeckParams,
@@ -41,7 +42,7 @@ from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeF
 __all__ = [
     "CATALOGUE", "ISO_TOLERANCE_MM", "MEASUREMENT_SCHEMA", "MeasureParams", "Measurement", "MeasurementDef",
     "MeasurementSet", "measure",
-    "ArmscyeParams", "BackParams", "Body", "BustParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
+    "ArmscyeParams", "BackParams", "Body", "BustParams", "CheckParams", "Correction", "LANDMARK_IDS", "LANDMARK_SCHEMA",
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
     "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
     "parse_assignments", "BodySurfaceParams", "Missing", "Taken", "body_surfaces", "cad_document",

@@ -17,6 +17,7 @@ from .bust import find_bust
 from .corrections import WHOLE_POINT_PARAMETERS, Profile, active_rules, apply_offsets, load_profile, onto_surface
 from .neck import NeckResult, find_neck
 from .params import LandmarkParams
+from .plausibility import check_body, check_landmarks
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
 from .shape import shape_factors
 from .waist import find_waist
@@ -37,6 +38,16 @@ class LandmarkResult:
     body: Body | None = None
     #: Height of each side's temporary axilla, where the arm separates from the torso (mm).
     temporary_axilla_z: dict[str, float] = field(default_factory=dict)
+    #: What the body-level checks found doubtful (:mod:`landmarks.plausibility`).
+    body_warnings: tuple[str, ...] = ()
+
+    @property
+    def status(self) -> str:
+        """"ok", or "warning" when the scan, the body or any landmark has a
+        warning or a landmark is missing."""
+        doubtful = self.scan.report.warnings or self.body_warnings or any(
+            l.status != "ok" for l in self.landmarks.values())
+        return "warning" if doubtful else "ok"
 
     def position(self, lid: str, frame: str = "canonical") -> np.ndarray | None:
         """A landmark's position, canonical mm or in the scan's own frame."""
@@ -59,7 +70,9 @@ class LandmarkResult:
             "landmarks": {k: [float(x) for x in p] for k, p in zip(found, scan_pos)},
             "landmarks_canonical_mm": {k: list(l.position) for k, l in found.items()},
             "missing": {k: l.missing_reason for k, l in self.landmarks.items() if not l.found},
-            "details": {k: {"method": l.method, "warnings": list(l.warnings),
+            "status": self.status,
+            "body_warnings": list(self.body_warnings),
+            "details": {k: {"status": l.status, "method": l.method, "warnings": list(l.warnings),
                             "uncorrected_canonical_mm": None if l.uncorrected is None else list(l.uncorrected),
                             "height_range_canonical_mm": None if l.height_range is None else list(l.height_range)}
                         for k, l in self.landmarks.items()},
@@ -161,9 +174,15 @@ def find_landmarks(scan: Scan, params: LandmarkParams = LandmarkParams(),
     done += placed
     t["corrections"] = time.perf_counter()
     ordered = {k: lm.get(k, Landmark.missing(k, "not searched")) for k in LANDMARK_IDS}
+    body_warnings: tuple[str, ...] = ()
+    if params.checks.enabled:
+        body_warnings = check_body(scan, ordered, params.checks)
+        ordered = check_landmarks(scan, ordered, params.checks, frozenset(inside))
+    t["checks"] = time.perf_counter()
     keys = list(t)
     timings = {k: t[k] - t[keys[i - 1]] for i, k in enumerate(keys) if i}
-    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings, body, ax_z)
+    return LandmarkResult(scan, ordered, factors, tuple(done), prof.name, curves, params, timings, body, ax_z,
+                          body_warnings)
 
 
 def _parameter_rules(body: Body, lm: dict[str, Landmark], rules, params: LandmarkParams, neck: NeckResult,

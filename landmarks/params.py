@@ -38,7 +38,11 @@ class WaistParams(Params, group="waist"):
     """Waist points (Table 1, 10-12).
 
     Attributes:
-        range_margin_mm: the search stops this far short of axilla and crotch, mm.
+        range_margin_mm: the waist lies at least this far above the crotch and
+            below the axilla, mm.
+        profile_above_axilla_mm: the back centre profile, whose back plane
+            rests on the buttocks and shoulder blades, reaches this far above
+            the (temporary) axilla, mm.
         height_fraction: (from, to) fractions of stature the back waist point
             lies within (a waist is no lower or higher on a woman).
         profile_floor_fraction: the back centre profile starts no lower than
@@ -46,10 +50,8 @@ class WaistParams(Params, group="waist"):
         midline_x_mm: the back and front centre points are read where the
             section crosses the mid-sagittal plane x = this, mm.
         recess: "back_plane": the back waist is the deepest point below the
-            plane resting on buttocks and shoulder blades; "back_hull": the
-            deepest point below the back of the profile's convex hull (any of
-            its back-facing edges); "minimum": the least posterior point of
-            the back centre profile.
+            plane resting on buttocks and shoulder blades; "minimum": the
+            least posterior point of the back centre profile.
         back_plane_min_cos: hull edges whose outward normal points backward
             by more than this cosine can be the back plane.
         min_sections: fewer waist sections crossing the mid-sagittal plane
@@ -67,10 +69,11 @@ class WaistParams(Params, group="waist"):
     """
 
     range_margin_mm: float = param(40.0, ge=0.0, le=300.0)
+    profile_above_axilla_mm: float = param(40.0, ge=-300.0, le=300.0)
     height_fraction: tuple[float, float] = span((0.52, 0.70), ge=0.0, le=1.0)
     profile_floor_fraction: float = param(0.45, ge=0.0, le=1.0)
     midline_x_mm: float = param(0.0, ge=-100.0, le=100.0)
-    recess: str = param("back_plane", choices=("back_plane", "back_hull", "minimum"))
+    recess: str = param("back_plane", choices=("back_plane", "minimum"))
     back_plane_min_cos: float = param(0.5, ge=0.0, lt=1.0)
     min_sections: int = param(8, ge=4, le=200)
     profile_outlier_mm: float = param(20.0, gt=0.0, le=1000.0)
@@ -225,6 +228,54 @@ class CorrectionParams(Params, group="correction", relations=(("onto_surface_min
 
 
 @dataclass(frozen=True)
+class CheckParams(Params, group="checks"):
+    """Plausibility checks of the result (:mod:`landmarks.plausibility`).
+
+    Attributes:
+        enabled: run the checks (False: no check warnings, no body-level error).
+        order_slack_mm: a point may lie this far above the point it should lie
+            above before it is out of order, mm.
+        symmetry_max_mm: left and right side neck, shoulder, axilla, bust and
+            side waist points further apart in height than this warn, mm.
+        derived_symmetry_max_mm: the same for the axilla folds, mid-axilla,
+            scapular and back protrusion points, mm.
+        surface_max_mm: a point further than this from the scan's surface
+            warns (the armpit's crease, inside by definition, excepted), mm.
+        surface_radius_mm: the neighbourhood searched for the surface and in
+            which the missing surface is measured, mm.
+        max_missing_fraction: more than this share of the surface missing
+            within ``surface_radius_mm`` of a point (a scanner hole) warns.
+        max_arm_abduction_deg: an arm raised further than this from hanging
+            down is a body warning (a T-pose), degrees.
+        back_neck_fraction, front_neck_fraction, side_neck_fraction,
+        shoulder_fraction, axilla_fraction, axilla_fold_fraction,
+        mid_axilla_fraction, back_protrusion_fraction, bust_fraction,
+        waist_fraction: (from, to) fraction of stature a point's height lies
+            in on adult bodies (the mid-axilla range holds the scapular
+            points too); outside it warns.
+    """
+
+    enabled: bool = param(True)
+    order_slack_mm: float = param(10.0, ge=0.0, le=500.0)
+    symmetry_max_mm: float = param(60.0, gt=0.0, le=1000.0)
+    derived_symmetry_max_mm: float = param(110.0, gt=0.0, le=1000.0)
+    surface_max_mm: float = param(10.0, gt=0.0, le=500.0)
+    surface_radius_mm: float = param(25.0, gt=0.0, le=500.0)
+    max_missing_fraction: float = param(0.35, ge=0.0, le=1.0)
+    max_arm_abduction_deg: float = param(60.0, ge=0.0, le=180.0)
+    back_neck_fraction: tuple[float, float] = span((0.79, 0.90), ge=0.0, le=1.0)
+    front_neck_fraction: tuple[float, float] = span((0.76, 0.87), ge=0.0, le=1.0)
+    side_neck_fraction: tuple[float, float] = span((0.79, 0.90), ge=0.0, le=1.0)
+    shoulder_fraction: tuple[float, float] = span((0.75, 0.87), ge=0.0, le=1.0)
+    axilla_fraction: tuple[float, float] = span((0.69, 0.81), ge=0.0, le=1.0)
+    axilla_fold_fraction: tuple[float, float] = span((0.65, 0.82), ge=0.0, le=1.0)
+    mid_axilla_fraction: tuple[float, float] = span((0.70, 0.84), ge=0.0, le=1.0)
+    back_protrusion_fraction: tuple[float, float] = span((0.60, 0.82), ge=0.0, le=1.0)
+    bust_fraction: tuple[float, float] = span((0.64, 0.78), ge=0.0, le=1.0)
+    waist_fraction: tuple[float, float] = span((0.53, 0.68), ge=0.0, le=1.0)
+
+
+@dataclass(frozen=True)
 class LandmarkParams:
     """All parameters of the landmark method."""
 
@@ -238,6 +289,7 @@ class LandmarkParams:
     measure: MeasureParams = field(default_factory=MeasureParams)
     confidence: ConfidenceParams = field(default_factory=ConfidenceParams)
     correction: CorrectionParams = field(default_factory=CorrectionParams)
+    checks: CheckParams = field(default_factory=CheckParams)
 
     def to_dict(self) -> dict:
         """Nested plain dict (tuples as lists)."""

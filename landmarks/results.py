@@ -53,6 +53,11 @@ class Landmark:
         """True when the landmark has a position."""
         return self.position is not None
 
+    @property
+    def status(self) -> str:
+        """"ok", "warning" (see ``warnings``) or "missing" (see ``missing_reason``)."""
+        return "missing" if self.position is None else ("warning" if self.warnings else "ok")
+
     @classmethod
     def at(cls, lid: str, point, method: str, warnings: tuple[str, ...] = (),
            height_range: tuple[float, float] | None = None) -> "Landmark":

@@ -12,8 +12,9 @@ body on the back plane" is the point of the smoothed back centre profile
 deepest below the back plane, the plane resting on the buttocks and the
 shoulder blades (the back-facing edge of the profile's convex hull); where the
 lumbar hollow is flat this is far better conditioned than the least-y point
-(``recess = "minimum"`` gives that instead).  The search leaves
-``range_margin_mm`` at both ends.
+(``recess = "minimum"`` gives that instead).  The point lies
+``range_margin_mm`` above the crotch and below the axilla; the profile reaches
+``profile_above_axilla_mm`` above the axilla, to the shoulder blades.
 """
 
 from __future__ import annotations
@@ -93,35 +94,16 @@ def _deepest_below_back_plane(prof: OpenCurve, min_cos: float, tol: float,
     return (q[k], flat_range(q[:, 1], d, k, tol)) if d[k] > 0 else None
 
 
-def _deepest_below_back_hull(prof: OpenCurve, min_cos: float, tol: float,
-                             window: tuple[float, float] = (-np.inf, np.inf),
-                             ) -> tuple[np.ndarray, tuple[float, float]] | None:
-    """The point of the back profile (y, z) deepest inside the back of its
-    convex hull (every back-facing edge, each over the heights it spans)
-    within the heights ``window``, and the heights where the depth is within
-    ``tol`` of it."""
-    q = prof(np.linspace(0.0, 1.0, 2000))
-    edges = hull_edges(q, (1.0, 0.0), min_cos)
-    if not edges:
-        return None
-    d = np.full(len(q), -np.inf)
-    for nrm, off, simplex in edges:
-        z0, z1 = sorted(q[simplex, 1])
-        on = (q[:, 1] >= z0) & (q[:, 1] <= z1)
-        d[on] = np.maximum(d[on], -(q[on] @ nrm + off))
-    d[(q[:, 1] < window[0]) | (q[:, 1] > window[1])] = -np.inf
-    k = int(np.argmax(d))
-    return (q[k], flat_range(q[:, 1], d, k, tol)) if np.isfinite(d[k]) and d[k] > 0 else None
-
-
 def find_waist(body: Body, axilla_z: float, p: WaistParams,
                tol: float = ConfidenceParams.flat_tolerance_mm) -> WaistResult:
     """Find back, front and side waist points between the axilla and the crotch
     (``tol``: criterion tolerance of the back waist's height range, mm)."""
     stature = body.scan.stature
     lo = max(body.scan.crotch_height + p.range_margin_mm, p.profile_floor_fraction * stature)
-    hi = axilla_z - p.range_margin_mm
-    window = (p.height_fraction[0] * stature, p.height_fraction[1] * stature)
+    # the profile reaches above the armpit, to the shoulder blades the back plane rests on;
+    # the point stays range_margin_mm below the axilla
+    hi = axilla_z + p.profile_above_axilla_mm
+    window = (p.height_fraction[0] * stature, min(p.height_fraction[1] * stature, axilla_z - p.range_margin_mm))
     zs, ys = [], []
     for i, z in enumerate(body.heights):
         if lo <= z <= hi:
@@ -143,13 +125,11 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams,
         return _missing("too few waist sections cross the mid-sagittal plane")
     prof = OpenCurve.fit(np.column_stack([ys, zs]), body.fit_params)
     warn: tuple[str, ...] = ()
-    deepest = {"back_plane": _deepest_below_back_plane, "back_hull": _deepest_below_back_hull}.get(p.recess)
-    hit = None if deepest is None else deepest(prof, p.back_plane_min_cos, tol, window)
+    hit = _deepest_below_back_plane(prof, p.back_plane_min_cos, tol, window) if p.recess == "back_plane" else None
     span = None
     if hit is not None:
         (y_b, z_b), span = hit
-        method = ("deepest point of the back centre profile below the back plane" if p.recess == "back_plane"
-                  else "deepest point of the back centre profile inside its convex hull")
+        method = "deepest point of the back centre profile below the back plane"
     else:
         _, minima = prof.extremes_along([1.0, 0.0])
         zm = prof(minima)[:, 1] if len(minima) else np.zeros(0)

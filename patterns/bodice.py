@@ -11,13 +11,13 @@ the waist line; each piece is drafted in its own frame.
 
 from __future__ import annotations
 
-import datetime as _dt
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
 
+from surfacing import stamp_time
 from surfacing.errors import ScanblockError
 
 from .geometry import P, Path, Segment, arc_length_to, left_normal, point_along, smooth_through, unit
@@ -197,7 +197,7 @@ def _grainline(x: float, armhole_y: float) -> tuple[np.ndarray, np.ndarray]:
 def _label(piece: str, subject: str, qty: int, fold: bool) -> tuple[str, ...]:
     """The label's lines."""
     return (f"Piece: {piece}", f"Subject: {subject or '-'}",
-            f"Quantity: {qty}" + (" on fold" if fold else ""), f"Date: {_dt.date.today().isoformat()}",
+            f"Quantity: {qty}" + (" on fold" if fold else ""), f"Date: {stamp_time().date().isoformat()}",
             "scanblock close-fitting bodice block")
 
 

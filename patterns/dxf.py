@@ -10,11 +10,45 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 
 import numpy as np
 
+from surfacing import source_date
+
 from .bodice import Block
 from .layout import laid_out, piece_lines
+
+def _save(doc, path: str | os.PathLike) -> None:
+    """Save ``doc``; with ``SOURCE_DATE_EPOCH`` set, byte for byte the same
+    each time: its creation and update dates that time, its GUIDs fixed."""
+    # ezdxf registers its CLASSES in an order that follows string hashing: sorted, they do not change
+    if doc.dxfversion > "AC1009":  # R12 has none
+        doc.classes.add_required_classes(doc.dxfversion)
+        doc.classes.classes = dict(sorted(doc.classes.classes.items(), key=lambda kv: str(kv[0])))
+    when = source_date()
+    if when is None:
+        doc.saveas(path)
+        return
+    import io
+
+    import ezdxf
+    from ezdxf.tools.juliandate import juliandate
+
+    fixed = ezdxf.options.write_fixed_meta_data_for_testing
+    ezdxf.options.write_fixed_meta_data_for_testing = True  # constant GUIDs, dates of 2000-01-01
+    try:
+        text = io.StringIO()
+        doc.write(text)
+    finally:
+        ezdxf.options.write_fixed_meta_data_for_testing = fixed
+    date = juliandate(when.replace(tzinfo=None))
+    out = re.sub(r"(\$TD(?:U?CREATE|U?UPDATE)\n 40\n)[0-9.]+\n", rf"\g<1>{date}\n", text.getvalue())
+    # ezdxf's "created by" and "written by" notes carry the clock's time
+    out = re.sub(r"(\d+\.\d+\.\d+\S*) @ \d{4}-\d\d-\d\dT[0-9:.+-]+", rf"\1 @ {when.isoformat()}", out)
+    with open(path, "wb") as fh:
+        fh.write(out.encode(doc.output_encoding, errors="dxfreplace"))
+
 
 AAMA_LAYERS = {"boundary": "1", "notch": "4", "grain": "7", "internal": "8", "sew": "14", "annotation": "15"}
 PLAIN_LAYERS = {"CUT": 7, "SEW": 5, "DARTS": 1, "NOTCHES": 3, "GRAINLINE": 2, "TEXT": 7}
@@ -66,7 +100,7 @@ def write_aama(block: Block, path: str | os.PathLike, seam_allowance_mm: float =
             blk.add_text(t, dxfattribs={"layer": "15", "height": 3.0}).set_placement(
                 (a[0], a[1] - 7.0 * (len(piece_text) + i)))
         msp.add_blockref(blk.name, (0.0, 0.0), dxfattribs={"layer": "1"})
-    doc.saveas(path)
+    _save(doc, path)
 
 
 def write_plain(block: Block, path: str | os.PathLike, seam_allowance_mm: float = 0.0) -> None:
@@ -89,4 +123,4 @@ def write_plain(block: Block, path: str | os.PathLike, seam_allowance_mm: float 
         a = part.label_anchor
         for i, t in enumerate(part.label):
             msp.add_text(t, dxfattribs={"layer": "TEXT", "height": 4.0}).set_placement((a[0], a[1] - 7.0 * i))
-    doc.saveas(path)
+    _save(doc, path)

@@ -7,6 +7,8 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
+from surfacing import stamp_time
+
 from .bodice import Block
 from .layout import laid_out
 
@@ -37,5 +39,5 @@ def write_block_step(block: Block, path: str | os.PathLike) -> None:
     from build123d import Compound, export_step
 
     comp = Compound(children=piece_faces(block), label=block.subject or "bodice block")
-    if not export_step(comp, str(path)):
+    if not export_step(comp, str(path), timestamp=stamp_time().strftime("%Y-%m-%dT%H:%M:%S")):
         raise OSError(f"could not write STEP file {path}")

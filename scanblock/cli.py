@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 
-from surfacing import FitParams, ScanblockError, SectionParams
+from surfacing import FitParams, ScanblockError, SectionParams, source_date
 
 from . import __version__
 
@@ -39,8 +39,9 @@ def _add_landmark_options(p: argparse.ArgumentParser) -> None:
 
 
 def _warn_scan(res) -> None:
-    """Print the scan's own warnings (a tilted body...) on standard error."""
-    for w in res.scan.report.warnings:
+    """Print the scan's and the body's own warnings (a tilted body, raised
+    arms...) on standard error."""
+    for w in (*res.scan.report.warnings, *res.body_warnings):
         print(f"scanblock: warning: {w}", file=sys.stderr)
 
 
@@ -399,6 +400,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.print_help()
         return 2
     try:
+        source_date()  # a malformed SOURCE_DATE_EPOCH is refused before any file is written
         return _COMMANDS[args.command](args)
     except ScanblockError as exc:
         msg = " ".join(str(exc).split())

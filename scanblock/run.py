@@ -61,7 +61,8 @@ def run_landmarks(path: str | os.PathLike, units: str | None = None, up: str | N
     scan = prepare_scan(path, units=units, up=up, facing=facing)
     res = find_landmarks(scan, params, prof, weight_kg)
     if strict:
-        check_strict([f"scan: {w}" for w in scan.report.warnings] + _doubts(res.landmarks), path)
+        check_strict([f"scan: {w}" for w in scan.report.warnings] + [f"body: {w}" for w in res.body_warnings]
+                     + _doubts(res.landmarks), path)
     return res
 
 
@@ -145,7 +146,7 @@ def run(scan: str | os.PathLike, out: str | os.PathLike, seam_allowance_mm: floa
     prepare_folder(d, overwrite)
     res, ms = run_measure(scan, **scan_kwargs)
     block, warnings = draft_or_warn(ms, subject)
-    warnings = list(res.scan.report.warnings) + warnings
+    warnings = list(res.scan.report.warnings) + list(res.body_warnings) + warnings
     if scan_kwargs.get("strict"):
         check_strict(warnings, scan)
     files = write_sections(sections_of(res), d, picture=picture)

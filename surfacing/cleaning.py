@@ -46,7 +46,7 @@ class CleaningParams(Params):
     stray_area_fraction: float = param(0.005, ge=0.0, le=1.0)
     stray_point_fraction: float = param(0.005, ge=0.0, le=1.0)
     cluster_voxel_mm: float = param(12.0, ge=0.1, le=1000.0)
-    outlier_spacings: float = param(3.0, ge=0.0, le=1000.0)
+    outlier_spacings: float = param(10.0, ge=0.0, le=1000.0)
     outlier_neighbours: int = param(8, ge=1, le=100)
     floor_search_mm: float = param(150.0, ge=0.0, le=1000.0)
     floor_tolerance_mm: float = param(4.0, ge=0.0, le=200.0)

@@ -53,6 +53,9 @@ class FrameParams(Params):
             wider, the head is at the bottom (an upside-down body, as a wrong
             ``--up`` gives).
         width_bands: height bands over which the median width is taken.
+        max_leg_depth: the body's depth front to back, in any band of
+            ``end_band`` between the feet and half its height, at most this
+            fraction of stature: deeper, the thighs lie horizontal (seated).
         leg_bands: fractions of stature where two separate legs are looked for.
         leg_gap_mm: width of the empty strip between the legs that proves two legs, mm.
         leg_slab: half-thickness of the slab searched, as a fraction of stature.
@@ -75,6 +78,7 @@ class FrameParams(Params):
     sole_fit_percentile: float = param(60.0, gt=0.0, le=100.0)
     max_sole_tilt_deg: float = param(7.0, gt=0.0, le=45.0)
     width_bands: int = param(20, ge=3, le=200)
+    max_leg_depth: float = param(0.35, gt=0.0, le=5.0)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
     leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
     leg_slab: float = param(0.02, gt=0.0, le=0.5)
@@ -341,12 +345,30 @@ def _typical_width(vertices: np.ndarray, bands: int) -> float:
     return float(np.median(widths)) if widths else 0.0
 
 
+def _deepest_band(vertices: np.ndarray, band: float, top: float) -> float:
+    """Largest front-to-back (y) extent of the height bands of ``band`` of the
+    height from the top of the bottom band (the feet) to ``top`` of it, mm."""
+    z = vertices[:, 2]
+    z0, h = float(z.min()), float(np.ptp(z))
+    k = np.floor((z - z0) / (band * h)).astype(np.int64)
+    sel = (k >= 1) & (z - z0 < top * h)
+    if not sel.any():
+        return 0.0
+    ks, y = k[sel], vertices[sel, 1]
+    hi = np.full(ks.max() + 1, -np.inf)
+    lo = np.full(ks.max() + 1, np.inf)
+    np.maximum.at(hi, ks, y)
+    np.minimum.at(lo, ks, y)
+    ok = np.isfinite(hi)
+    return float((hi[ok] - lo[ok]).max())
+
+
 def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> None:
     """Raise NotAPersonError unless canonical ``vertices`` look like a standing person.
 
     Checks the stature, that the body is taller than wide, that its feet end
-    is at the bottom, and that two legs stand apart at one of the
-    ``leg_bands`` heights.
+    is at the bottom, that its legs stand (the lower half is not deep front to
+    back), and that two legs stand apart at one of the ``leg_bands`` heights.
     """
     z = vertices[:, 2]
     stature = float(z.max() - z.min())
@@ -368,6 +390,12 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
     if stature < params.min_aspect * typical:
         raise NotAPersonError(
             f"not a standing person: {stature:.0f} mm tall but {typical:.0f} mm wide"
+        )
+    deep = _deepest_band(vertices, params.end_band, 0.5) / stature
+    if deep > params.max_leg_depth:
+        raise NotAPersonError(
+            f"not a standing person: its lower half is {deep:.2f} of its height deep front to back "
+            f"(standing legs: at most {params.max_leg_depth:g}): seated?"
         )
     for f in params.leg_bands:
         zc = z.min() + f * stature

@@ -51,13 +51,15 @@ def fill_small_holes(vertices: np.ndarray, faces: np.ndarray, max_perimeter: flo
     """
     if max_perimeter <= 0 or len(faces) == 0:
         return vertices, faces, 0
-    closed = 0
+    closed, before = 0, None
     for i in range(rounds + 1):
         vertices, faces, n, pinches = _fill_round(vertices, faces, max_perimeter)
+        if before is not None and n == 0:  # taking the pinches out closed nothing: put them back
+            return vertices, before, closed
         closed += n
         if not len(pinches) or i == rounds:
             break
-        faces = faces[~np.isin(faces, pinches).any(axis=1)]
+        before, faces = faces, faces[~np.isin(faces, pinches).any(axis=1)]
     return vertices, faces, closed
 
 

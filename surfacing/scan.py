@@ -237,8 +237,9 @@ def prepare_scan(
                         "(a tilted body moves every landmark)")
     n_cloud = 0
     if f is not None:
+        f_before = f
         canon, f, n_holes = fill_small_holes(canon, f, params.cleaning.hole_fill_max_mm)
-        if n_holes:
+        if f is not f_before:
             ccross = face_cross(canon, f)
             notes.append(f"{n_holes} small holes closed (rims of at most {params.cleaning.hole_fill_max_mm:g} mm)")
         n_left, n_rim = count_holes(f)

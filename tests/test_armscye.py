@@ -224,7 +224,7 @@ def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path, landmark_res
     import trimesh
 
     from landmarks import find_landmarks
-    from surfacing import ReconstructParams, ScanParams, prepare_scan
+    from surfacing import CleaningParams, ScanParams, prepare_scan
 
     ref = json.loads((average_path.parent / "reference_landmarks.json").read_text())
     ax = np.array(ref["samples"][average_path.name]["landmarks"]["axilla_left"]["position_mm"])
@@ -234,18 +234,16 @@ def test_a_hole_over_the_armpit_is_reported(average_path, tmp_path, landmark_res
     holed = trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False)
     path = tmp_path / "holed.ply"
     holed.export(path)
-    r = find_landmarks(prepare_scan(path))
-    assert any("scanner hole" in w for w in r.landmarks["axilla_left"].warnings)
-    # meshed again from its vertices on request (ReconstructParams.meshes), the hole is closed over
-    remade = prepare_scan(path, params=ScanParams(reconstruct=ReconstructParams(meshes="always")))
-    assert any("25 open and 0 non-manifold edges meshed again" in n for n in remade.report.notes)
-    assert not find_landmarks(remade).landmarks["axilla_left"].warnings
+    # closed before sectioning (CleaningParams.hole_fill_max_mm) or left open, it is reported
+    for fill in (250.0, 0.0):
+        r = find_landmarks(prepare_scan(path, params=ScanParams(cleaning=CleaningParams(hole_fill_max_mm=fill))))
+        assert any("scanner hole" in w for w in r.landmarks["axilla_left"].warnings)
     assert not any("scanner hole" in w for w in r.landmarks["axilla_right"].warnings)
     # a hole of the same size on the back at armpit height is no armpit hole
     back = ax + np.array([-80.0, 90.0, 0.0])
     keep = np.linalg.norm(mesh.triangles_center - back, axis=1) > 30.0
     trimesh.Trimesh(mesh.vertices, mesh.faces[keep], process=False).export(tmp_path / "back.ply")
-    rb = find_landmarks(prepare_scan(tmp_path / "back.ply"))
+    rb = find_landmarks(prepare_scan(tmp_path / "back.ply", params=ScanParams(cleaning=CleaningParams(hole_fill_max_mm=0.0))))
     assert not any("scanner hole" in w for s in ("left", "right") for w in rb.landmarks[f"axilla_{s}"].warnings)
     clean = landmark_results["female_average"]
     assert not any("scanner hole" in w for s in ("left", "right") for w in clean.landmarks[f"axilla_{s}"].warnings)

@@ -14,6 +14,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ParameterError
+from ..stamp import stamp_time
 from .document import CadDocument
 from .occ import to_occ_edge, to_occ_face
 from .rhino import to_rhino_curve, to_rhino_surface
@@ -63,8 +64,10 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
         doc: what to write.
         path: the file to write.
     """
+    from OCP.APIHeaderSection import APIHeaderSection_MakeHeader
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.TCollection import TCollection_HAsciiString
     from OCP.STEPControl import STEPControl_AsIs
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
@@ -95,7 +98,11 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
     tool.UpdateAssemblies()
     w = STEPCAFControl_Writer()
     w.SetNameMode(True)
-    if not w.Transfer(ocaf, STEPControl_AsIs) or w.Write(str(path)) != IFSelect_RetDone:
+    if not w.Transfer(ocaf, STEPControl_AsIs):
+        raise OSError(f"could not write STEP file {path}")
+    header = APIHeaderSection_MakeHeader(w.Writer().Model())
+    header.SetTimeStamp(TCollection_HAsciiString(stamp_time().strftime("%Y-%m-%dT%H:%M:%S")))
+    if w.Write(str(path)) != IFSelect_RetDone:
         raise OSError(f"could not write STEP file {path}")
 
 
@@ -105,6 +112,8 @@ def write_iges(doc: CadDocument, path: str | os.PathLike) -> None:
     IGES keeps no names here; use STEP or .3dm where names matter.
     """
     from OCP.IGESControl import IGESControl_Controller, IGESControl_Writer
+    from OCP.IGESData import IGESData_GlobalSection
+    from OCP.TCollection import TCollection_HAsciiString
 
     _quiet_occt()
     IGESControl_Controller.Init_s()
@@ -113,6 +122,12 @@ def write_iges(doc: CadDocument, path: str | os.PathLike) -> None:
     for s in (*verts, *edges, *faces):
         w.AddShape(s.wrapped)
     w.ComputeModel()
+    g = w.Model().GlobalSection()
+    date = IGESData_GlobalSection.NewDateString_s(*stamp_time().timetuple()[:6], 0)  # YYYYMMDD.HHNNSS
+    g.SetDate(date)
+    g.SetLastChangeDate(date)
+    g.SetAuthorName(TCollection_HAsciiString("scanblock"))
+    w.Model().SetGlobalSection(g)
     if not w.Write(str(path)):
         raise OSError(f"could not write IGES file {path}")
 
