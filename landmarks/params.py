@@ -247,12 +247,17 @@ class CheckParams(Params, group="checks"):
             within ``surface_radius_mm`` of a point (a scanner hole) warns.
         max_arm_abduction_deg: an arm raised further than this from hanging
             down is a body warning (a T-pose), degrees.
-        back_neck_fraction, front_neck_fraction, side_neck_fraction,
-        shoulder_fraction, axilla_fraction, axilla_fold_fraction,
-        mid_axilla_fraction, back_protrusion_fraction, bust_fraction,
-        waist_fraction: (from, to) fraction of stature a point's height lies
-            in on adult bodies (the mid-axilla range holds the scapular
-            points too); outside it warns.
+        back_neck_fraction: (from, to) fraction of stature the back neck
+            point's height lies in on adult bodies; outside it warns.
+        front_neck_fraction: the same for the front neck point.
+        side_neck_fraction: the same for the side neck points.
+        shoulder_fraction: the same for the shoulder points.
+        axilla_fraction: the same for the axillae.
+        axilla_fold_fraction: the same for the front and back axilla folds.
+        mid_axilla_fraction: the same for the mid-axilla and scapular points.
+        back_protrusion_fraction: the same for the back protrusion points.
+        bust_fraction: the same for the bust points.
+        waist_fraction: the same for the four waist points.
     """
 
     enabled: bool = param(True)

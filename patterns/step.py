@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
-from surfacing import stamp_time
+from surfacing import stable_step_ids, stamp_time
 
 from .bodice import Block
 from .layout import laid_out
@@ -41,3 +41,4 @@ def write_block_step(block: Block, path: str | os.PathLike) -> None:
     comp = Compound(children=piece_faces(block), label=block.subject or "bodice block")
     if not export_step(comp, str(path), timestamp=stamp_time().strftime("%Y-%m-%dT%H:%M:%S")):
         raise OSError(f"could not write STEP file {path}")
+    stable_step_ids(path)

@@ -13,22 +13,34 @@ def atomic_write(path: str | os.PathLike, write: Callable[[str], None]) -> None:
     """Call ``write(tmp_path)`` and move the finished file to ``path``.
 
     The temporary file sits in the target folder, so the final rename is
-    atomic; on any error it is removed and ``path`` is left untouched.
+    atomic; on any error it is removed and ``path`` is left untouched.  An
+    OSError names ``path``, never the temporary file.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
-    os.close(fd)
+    tmp = ""
     try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
+        os.close(fd)
         write(tmp)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
+    except OSError as exc:
+        _remove(tmp)
+        if exc.errno is not None:
+            raise OSError(exc.errno, exc.strerror, str(target)) from exc
+        raise OSError(str(exc).replace(tmp, str(target)) if tmp else str(exc)) from exc
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        _remove(tmp)
         raise
+
+
+def _remove(tmp: str) -> None:
+    """Remove the temporary file ``tmp`` if there is one."""
+    if tmp and os.path.exists(tmp):
+        os.unlink(tmp)
 
 
 def write_json(path: str | os.PathLike, data, indent: int | None = 1) -> None:

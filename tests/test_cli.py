@@ -98,7 +98,8 @@ def test_run_on_a_point_cloud_writes_what_it_can(tmp_path, average_path):
 
     m = trimesh.load(average_path, process=False)
     cloud = tmp_path / "cloud.ply"
-    trimesh.PointCloud(m.vertices).export(cloud)
+    # a cloud as dense as a scanner's (the sample's own vertices are too sparse on the legs to mesh)
+    trimesh.PointCloud(trimesh.sample.sample_surface_even(m, 40000, seed=3)[0]).export(cloud)
     r = _run("run", cloud, "--out", tmp_path / "o", "--no-picture")
     assert r.returncode == 0, r.stderr
     out = tmp_path / "o"

@@ -172,3 +172,33 @@ def test_a_tilted_body_warns_and_an_upright_one_does_not(tmp_path, average_path)
     assert FrameParams().max_sole_tilt_deg < 8.5
     r = _cli("landmarks", tmp_path / "tilted.ply", "--strict", "--json", tmp_path / "t.json")
     assert r.returncode == 2 and "--strict: scan: the soles lie" in r.stderr and not (tmp_path / "t.json").exists()
+
+
+def test_a_write_error_names_the_users_file_not_the_temporary_one(tmp_path, capsys):
+    from scanblock.output import atomic_write
+
+    target = tmp_path / "body.step"
+
+    def failing(tmp: str) -> None:
+        open(tmp, "w").write("half")
+        raise OSError(f"could not write STEP file {tmp}")
+
+    with pytest.raises(OSError) as err:
+        atomic_write(target, failing)
+    assert str(err.value) == f"could not write STEP file {target}"
+    assert list(tmp_path.iterdir()) == []  # the half-written temporary file is gone
+
+    def denied(tmp: str) -> None:
+        raise PermissionError(13, "Permission denied", tmp)
+
+    with pytest.raises(PermissionError) as err:
+        atomic_write(target, denied)
+    assert err.value.filename == str(target) and list(tmp_path.iterdir()) == []
+
+
+def test_cli_unwritable_output_is_one_line_naming_it(average_path, capsys):
+    from scanblock.cli import main
+
+    assert main(["landmarks", str(average_path), "--json", "/proc/scanblock_out.json"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].endswith("/proc/scanblock_out.json") and ".scanblock_out.json." not in err[0]

@@ -108,7 +108,7 @@ def test_two_runs_with_source_date_epoch_are_byte_identical(tmp_path, average_pa
     assert differ == ["body.3dm"], differ
     assert b"2025-12-21T06:53:20" in (tmp_path / "a" / "body.step").read_bytes()
     assert b"2025-12-21T06:53:20" in (tmp_path / "a" / "block.step").read_bytes()
-    assert b"20251221.065320" in (tmp_path / "a" / "body.igs").read_bytes()
+    assert b"15H20251221.065320" in (tmp_path / "a" / "body.igs").read_bytes()
     assert b"D:20251221065320" in (tmp_path / "a" / "block.pdf").read_bytes()
     assert b"Date: 2025-12-21" in (tmp_path / "a" / "block.svg").read_bytes()
     text = (tmp_path / "a" / "block.dxf").read_text(encoding="utf-8", errors="replace")

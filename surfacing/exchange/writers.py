@@ -8,6 +8,7 @@ imported only when its file is written.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import Callable
 
@@ -50,6 +51,26 @@ def _quiet_occt() -> None:
     printers = m.Printers()
     for i in range(printers.Length(), 0, -1):
         m.RemovePrinter(printers.Value(i))
+
+
+def stable_step_ids(path: str | os.PathLike) -> None:
+    """Number the assembly occurrences of a STEP file 1, 2, ... in file order.
+
+    OpenCascade takes their ids from a counter that runs on for as long as the
+    process does, so the second file a process writes would differ from the
+    first by these labels alone; renumbered, the same shapes give the same bytes.
+    """
+    p = Path(path)
+    text = p.read_text(encoding="latin-1")
+    count = iter(range(1, 1 << 30))
+    # each occurrence on one line: where OpenCascade wrapped it depended on its id's length
+    def one_line(m: re.Match) -> str:
+        rest = re.sub(r"\n +", "", m.group(1))
+        return f"NEXT_ASSEMBLY_USAGE_OCCURRENCE('{next(count)}'{rest};"
+
+    new = re.sub(r"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('\d+'([^;]*);", one_line, text)
+    if new != text:
+        p.write_text(new, encoding="latin-1")
 
 
 def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
@@ -104,6 +125,7 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
     header.SetTimeStamp(TCollection_HAsciiString(stamp_time().strftime("%Y-%m-%dT%H:%M:%S")))
     if w.Write(str(path)) != IFSelect_RetDone:
         raise OSError(f"could not write STEP file {path}")
+    stable_step_ids(path)
 
 
 def write_iges(doc: CadDocument, path: str | os.PathLike) -> None:
@@ -123,7 +145,7 @@ def write_iges(doc: CadDocument, path: str | os.PathLike) -> None:
         w.AddShape(s.wrapped)
     w.ComputeModel()
     g = w.Model().GlobalSection()
-    date = IGESData_GlobalSection.NewDateString_s(*stamp_time().timetuple()[:6], 0)  # YYYYMMDD.HHNNSS
+    date = IGESData_GlobalSection.NewDateString_s(*stamp_time().timetuple()[:6])  # 15HYYYYMMDD.HHNNSS
     g.SetDate(date)
     g.SetLastChangeDate(date)
     g.SetAuthorName(TCollection_HAsciiString("scanblock"))
