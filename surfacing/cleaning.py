@@ -271,9 +271,10 @@ def edge_defects(faces: np.ndarray) -> tuple[int, int]:
     Returns:
         (open edges, non-manifold edges).
     """
-    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-    _, count = np.unique(e, axis=0, return_counts=True)
-    return int(np.sum(count == 1)), int(np.sum(count > 2))
+    from .holes import edge_runs
+
+    _, _, count = edge_runs(faces)  # per directed edge: an edge on k faces appears k times
+    return int(np.sum(count == 1)), int(np.sum(1.0 / count[count > 2]).round())
 
 
 def point_spacing(points: np.ndarray, sample_size: int = 5000) -> float:

@@ -13,6 +13,34 @@ from __future__ import annotations
 import numpy as np
 
 
+def edge_runs(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every directed edge of ``faces`` with how many faces share its undirected edge.
+
+    Memory stays near four integers per edge (an undirected edge is one int64
+    key; no (k, 2) unique), which matters at millions of faces.
+
+    Args:
+        faces: (m, 3) int vertex indices.
+
+    Returns:
+        (a, b, count): (3m,) each: the edges a -> b in face order, and the
+        number of edges (of any direction) on the same two vertices.
+    """
+    a = faces.ravel()
+    b = faces[:, [1, 2, 0]].ravel()
+    n = np.int64(max(int(faces.max()) + 1, 1)) if len(faces) else np.int64(1)
+    key = np.minimum(a, b).astype(np.int64) * n + np.maximum(a, b)
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    del key
+    start = np.flatnonzero(np.concatenate(([True], ks[1:] != ks[:-1])))
+    del ks
+    run = np.diff(np.append(start, len(order)))
+    count = np.empty(len(order), dtype=np.int64)
+    count[order] = np.repeat(run, run)
+    return a, b, count
+
+
 def boundary_edges(faces: np.ndarray) -> np.ndarray:
     """The edges on one triangle only, directed as in that triangle.
 
@@ -22,10 +50,9 @@ def boundary_edges(faces: np.ndarray) -> np.ndarray:
     Returns:
         (k, 2) int: each open edge (a, b) in the order its one face runs.
     """
-    directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-    key = np.sort(directed, axis=1)
-    _, inverse, count = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    return directed[count[inverse.ravel()] == 1]
+    a, b, count = edge_runs(faces)
+    one = count == 1
+    return np.column_stack([a[one], b[one]])
 
 
 def fill_small_holes(vertices: np.ndarray, faces: np.ndarray, max_perimeter: float,

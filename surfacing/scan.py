@@ -236,12 +236,14 @@ def prepare_scan(
         warnings.append(f"the soles lie {tilt:.0f} deg off the floor: the scan may not stand upright "
                         "(a tilted body moves every landmark)")
     n_cloud = 0
-    if f is not None:
+    defects = None if f is None else edge_defects(f)
+    if defects is not None and defects[0]:  # open edges: close the small holes
         f_before = f
         canon, f, n_holes = fill_small_holes(canon, f, params.cleaning.hole_fill_max_mm)
         if f is not f_before:
             ccross = face_cross(canon, f)
             notes.append(f"{n_holes} small holes closed (rims of at most {params.cleaning.hole_fill_max_mm:g} mm)")
+            defects = edge_defects(f)
         n_left, n_rim = count_holes(f)
         if n_left > params.cleaning.max_open_holes:
             warnings.append(f"the mesh has {n_left} holes left open ({n_rim} open edges): sections across "
@@ -249,7 +251,7 @@ def prepare_scan(
     rp = params.reconstruct
     mesh_kept = None
     if f is not None and rp.enabled and rp.meshes != "never":
-        n_open, n_nonmanifold = edge_defects(f)
+        n_open, n_nonmanifold = defects
         if rp.meshes == "always" or (n_nonmanifold > 0 and n_open <= rp.max_open_edges):
             # a closed mesh that crosses itself breaks its sections into
             # fragments; its vertices are meshed again as a cloud is (holes

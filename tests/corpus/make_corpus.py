@@ -68,8 +68,8 @@ CASES = (
     Case("dense_cloud", "same", tol_mm=12.0),
     Case("dense_cloud_5pc_outliers", "same", tol_mm=12.0),
     Case("sparse_cloud", "error", "too sparse to mesh whole"),
-    Case("two_people", "error", "not a standing person"),
-    Case("seated", "error", "not a standing person"),
+    Case("two_people", "error", "mm wide"),  # "not a standing person: 1625 mm tall but 1180 mm wide"
+    Case("seated", "error", "seated?"),
     Case("tilted_10deg", "warn", "soles lie"),
     Case("upside_down_told_up", "error", "upside down", args=("--up", "+z")),
     Case("hole_at_the_front_neck", "warn", "front_neck"),
