@@ -62,3 +62,10 @@ def test_the_corpus_has_the_cases_the_issue_names():
                    "hole_at_the_front_neck",
                    "upside_down_told_up", "vertical_plane", "tilted_10deg"):
         assert wanted in names
+
+
+def test_strict_makes_a_body_warning_an_error_with_nothing_written(corpus, tmp_path, capsys):
+    out = tmp_path / "landmarks.json"
+    assert main(["landmarks", str(corpus["t_pose"]), "--json", str(out), "--strict"]) == 2
+    err = capsys.readouterr().err
+    assert "--strict: body: the left arm is raised" in err and not out.exists()
