@@ -72,12 +72,11 @@ def check_landmarks(scan: Scan, lm: dict[str, Landmark], p: CheckParams,
         lo, hi = getattr(p, f"{FAMILIES[family(k)]}_fraction")
         if not lo * stature <= h <= hi * stature:
             extra[k].append(f"at {h / stature:.3f} of stature, outside the {lo:g}-{hi:g} of adult bodies")
-    for up, down in ORDER:
-        for s in ("left", "right"):
-            a, b = up.format(s=s), down.format(s=s)
-            if a in z and b in z and z[a] < z[b] - p.order_slack_mm:
-                extra[a].append(f"lies {z[b] - z[a]:.0f} mm below {b}")
-                extra[b].append(f"lies {z[b] - z[a]:.0f} mm above {a}")
+    pairs = dict.fromkeys((up.format(s=s), down.format(s=s)) for up, down in ORDER for s in ("left", "right"))
+    for a, b in pairs:  # each pair once (the midline ones come out the same for both sides)
+        if a in z and b in z and z[a] < z[b] - p.order_slack_mm:
+            extra[a].append(f"lies {z[b] - z[a]:.0f} mm below {b}")
+            extra[b].append(f"lies {z[b] - z[a]:.0f} mm above {a}")
     if "back_waist" in z and z["back_waist"] < scan.crotch_height:
         extra["back_waist"].append("lies below the crotch")
     for k, l in lm.items():

@@ -70,11 +70,13 @@ def test_a_plausible_set_passes_unchanged():
     ({"axilla_right": (-150, 0, 1130)}, "axilla_left", "70 mm apart in height"),
     ({"back_neck": (0, 60, 1100)}, "back_neck", "of stature, outside"),
     ({"back_waist": (0, 80, 700)}, "back_waist", "below the crotch"),
+    ({"front_neck": (0, -60, 1400)}, "front_neck", "above back_neck"),
 ])
 def test_each_implausible_point_is_named(change, lid, words):
     lm = {**_good(), **_lm(**change)}
     out = check_landmarks(_Flat(), lm, CheckParams())
     assert out[lid].status == "warning" and any(words in w for w in out[lid].warnings), out[lid].warnings
+    assert len(set(out[lid].warnings)) == len(out[lid].warnings)  # each said once
     untouched = [k for k in lm if k not in change and k != lid and out[k].warnings]
     assert len(untouched) <= 2  # only the partner of an order or symmetry check
 
