@@ -247,6 +247,8 @@ class CheckParams(Params, group="checks"):
             within ``surface_radius_mm`` of a point (a scanner hole) warns.
         max_arm_abduction_deg: an arm raised further than this from hanging
             down is a body warning (a T-pose), degrees.
+        arm_lateral_mm: the arm's angle is read from the shoulder point to the
+            farthest vertex lying more than this outside it (the fingertips), mm.
         back_neck_fraction: (from, to) fraction of stature the back neck
             point's height lies in on adult bodies; outside it warns.
         front_neck_fraction: the same for the front neck point.
@@ -268,6 +270,7 @@ class CheckParams(Params, group="checks"):
     surface_radius_mm: float = param(25.0, gt=0.0, le=500.0)
     max_missing_fraction: float = param(0.35, ge=0.0, le=1.0)
     max_arm_abduction_deg: float = param(60.0, ge=0.0, le=180.0)
+    arm_lateral_mm: float = param(30.0, ge=0.0, le=500.0)
     back_neck_fraction: tuple[float, float] = span((0.79, 0.90), ge=0.0, le=1.0)
     front_neck_fraction: tuple[float, float] = span((0.76, 0.87), ge=0.0, le=1.0)
     side_neck_fraction: tuple[float, float] = span((0.79, 0.90), ge=0.0, le=1.0)

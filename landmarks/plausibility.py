@@ -24,6 +24,7 @@ from dataclasses import replace
 import numpy as np
 
 from surfacing import NotAPersonError, Scan
+from surfacing.frame import face_cross
 
 from .params import CheckParams
 from .results import Landmark
@@ -129,7 +130,7 @@ def surface_near(scan: Scan, points: np.ndarray, radius: float) -> tuple[np.ndar
     fz = v[f[:, 0], 2]
     order = np.argsort(fz, kind="stable")
     fz_sorted = fz[order]
-    area = 0.5 * np.linalg.norm(scan.face_cross, axis=1) if scan.face_cross is not None else None
+    area = 0.5 * np.linalg.norm(face_cross(v, f) if scan.face_cross is None else scan.face_cross, axis=1)
     dist = np.full(len(points), np.inf)
     missing = np.ones(len(points))
     for i, q in enumerate(np.asarray(points, dtype=float)):
@@ -147,14 +148,12 @@ def surface_near(scan: Scan, points: np.ndarray, radius: float) -> tuple[np.ndar
         j = int(np.argmin(d))
         dist[i] = d[j]
         s = cp[j]
-        a = area[idx] if area is not None else 0.5 * np.linalg.norm(
-            np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
         within = np.linalg.norm(centre - s, axis=1) < radius
-        missing[i] = max(0.0, 1.0 - float(a[within].sum()) / (np.pi * radius**2))
+        missing[i] = max(0.0, 1.0 - float(area[idx][within].sum()) / (np.pi * radius**2))
     return dist, missing
 
 
-def arm_abduction_deg(scan: Scan, shoulder: np.ndarray, side: str, margin_mm: float = 30.0) -> float | None:
+def arm_abduction_deg(scan: Scan, shoulder: np.ndarray, side: str, margin_mm: float) -> float | None:
     """Angle of the arm from hanging straight down, degrees: the direction from
     the shoulder point to the farthest vertex lateral of it by ``margin_mm``
     (the fingertips); None when nothing lies out there."""
@@ -189,7 +188,7 @@ def check_body(scan: Scan, lm: dict[str, Landmark], p: CheckParams) -> tuple[str
         sh = lm.get(f"shoulder_{side}")
         if sh is None or not sh.found:
             continue
-        a = arm_abduction_deg(scan, np.asarray(sh.position), side)
+        a = arm_abduction_deg(scan, np.asarray(sh.position), side, p.arm_lateral_mm)
         if a is not None and a > p.max_arm_abduction_deg:
             warnings.append(f"the {side} arm is raised {a:.0f} deg from the body (over {p.max_arm_abduction_deg:g}): "
                             "the axilla, armscye and shoulder points follow the raised arm")

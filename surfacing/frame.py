@@ -54,8 +54,10 @@ class FrameParams(Params):
             ``--up`` gives).
         width_bands: height bands over which the median width is taken.
         max_leg_depth: the body's depth front to back, in any band of
-            ``end_band`` between the feet and half its height, at most this
-            fraction of stature: deeper, the thighs lie horizontal (seated).
+            ``end_band`` between the feet and ``leg_depth_top`` of its height,
+            at most this fraction of stature: deeper, the thighs lie
+            horizontal (seated).
+        leg_depth_top: see ``max_leg_depth`` (fraction of the height).
         leg_bands: fractions of stature where two separate legs are looked for.
         leg_gap_mm: width of the empty strip between the legs that proves two legs, mm.
         leg_slab: half-thickness of the slab searched, as a fraction of stature.
@@ -79,6 +81,7 @@ class FrameParams(Params):
     max_sole_tilt_deg: float = param(7.0, gt=0.0, le=45.0)
     width_bands: int = param(20, ge=3, le=200)
     max_leg_depth: float = param(0.35, gt=0.0, le=5.0)
+    leg_depth_top: float = param(0.5, gt=0.0, le=1.0)
     leg_bands: tuple[float, ...] = param((0.12, 0.2, 0.28), ge=0.0, le=1.0, min_length=1)
     leg_gap_mm: float = param(6.0, ge=0.0, le=500.0)
     leg_slab: float = param(0.02, gt=0.0, le=0.5)
@@ -391,7 +394,7 @@ def check_person(vertices: np.ndarray, params: FrameParams = FrameParams()) -> N
         raise NotAPersonError(
             f"not a standing person: {stature:.0f} mm tall but {typical:.0f} mm wide"
         )
-    deep = _deepest_band(vertices, params.end_band, 0.5) / stature
+    deep = _deepest_band(vertices, params.end_band, params.leg_depth_top) / stature
     if deep > params.max_leg_depth:
         raise NotAPersonError(
             f"not a standing person: its lower half is {deep:.2f} of its height deep front to back "

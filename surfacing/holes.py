@@ -90,19 +90,30 @@ def fill_small_holes(vertices: np.ndarray, faces: np.ndarray, max_perimeter: flo
     return vertices, faces, closed
 
 
-def _fill_round(vertices: np.ndarray, faces: np.ndarray, max_perimeter: float):
-    """One pass of :func:`fill_small_holes`: (vertices, faces, holes closed,
-    the rim vertices where small holes touch)."""
+def _holes(faces: np.ndarray):
+    """The open edges and the hole each lies on: (edges (k, 2), rim vertex ids
+    (r,), each edge's two rim indices (k, 2), number of holes, each rim
+    vertex's hole (r,)); None when the mesh is closed."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     edges = boundary_edges(faces)
     if not len(edges):
-        return vertices, faces, 0, np.zeros(0, dtype=np.int64)
+        return None
     used, local = np.unique(edges, return_inverse=True)
     local = local.reshape(-1, 2)
     g = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])), shape=(len(used), len(used)))
     n_holes, label = connected_components(g, directed=False)
+    return edges, used, local, n_holes, label
+
+
+def _fill_round(vertices: np.ndarray, faces: np.ndarray, max_perimeter: float):
+    """One pass of :func:`fill_small_holes`: (vertices, faces, holes closed,
+    the rim vertices where small holes touch)."""
+    found = _holes(faces)
+    if found is None:
+        return vertices, faces, 0, np.zeros(0, dtype=np.int64)
+    edges, used, local, n_holes, label = found
     edge_hole = label[local[:, 0]]
     length = np.linalg.norm(vertices[edges[:, 0]] - vertices[edges[:, 1]], axis=1)
     perimeter = np.bincount(edge_hole, weights=length, minlength=n_holes)
@@ -128,13 +139,5 @@ def _fill_round(vertices: np.ndarray, faces: np.ndarray, max_perimeter: float):
 
 def count_holes(faces: np.ndarray) -> tuple[int, int]:
     """(holes, open edges) of a triangle mesh: connected sets of open edges."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    edges = boundary_edges(faces)
-    if not len(edges):
-        return 0, 0
-    used, local = np.unique(edges, return_inverse=True)
-    local = local.reshape(-1, 2)
-    g = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])), shape=(len(used), len(used)))
-    return int(connected_components(g, directed=False)[0]), int(len(edges))
+    found = _holes(faces)
+    return (0, 0) if found is None else (int(found[3]), int(len(found[0])))
