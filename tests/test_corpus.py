@@ -13,7 +13,7 @@ from scanblock.cli import main
 
 @pytest.fixture(scope="session")
 def corpus(tmp_path_factory):
-    """``{case name: scan file}``, the geometric cases built once per session."""
+    """``{case name: scan file}``, every case (the anny bodies too) built once per session."""
     return build(tmp_path_factory.mktemp("corpus"))
 
 

@@ -6,14 +6,13 @@ Two kinds of case:
   outliers, a platform, two people, a seated pose, tilts, inverted normals,
   non-manifold edges...  The suite builds them afresh in a temporary folder
   (``tests/test_corpus.py``); nothing of them is committed.
-* generated bodies that need the ``anny`` body model (``--anny``): a T-pose, a
-  man, a child and a 12-year-old.  Those are written once, small, into
-  ``tests/corpus/bodies/`` and committed, since the suite has no body model.
+* generated bodies made with the ``anny`` body model (:func:`make_anny_bodies`):
+  a T-pose, a man, a child and a 12-year-old.  ``tests/setup.sh`` installs
+  anny (the ``bodies`` extra) and the suite makes them afresh; no body is
+  committed.
 
-Run ``python tests/corpus/make_corpus.py --out DIR`` to write every
-geometric case into DIR (to look at them), and
-``python tests/corpus/make_corpus.py --anny`` to make the committed bodies
-again (needs ``pip install torch==2.13.0 anny``).
+Run ``python tests/corpus/make_corpus.py --out DIR`` to write every case into
+DIR (to look at them; ``--no-anny`` leaves the generated bodies out).
 
 Each case's outcome (:data:`CASES`):
 
@@ -42,7 +41,6 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 SAMPLE = ROOT / "examples" / "data" / "female_average.ply"
-BODIES = HERE / "bodies"
 
 
 @dataclass(frozen=True)
@@ -54,7 +52,7 @@ class Case:
     words: str = ""  # in the warning or the error message
     tol_mm: float = 0.0  # "same": the largest landmark move allowed
     args: tuple[str, ...] = ()  # extra command-line arguments
-    anny: bool = False  # a committed generated body (tests/corpus/bodies/)
+    anny: bool = False  # a generated body (make_anny_bodies)
 
 
 CASES = (
@@ -120,8 +118,9 @@ def _seated(v: np.ndarray) -> np.ndarray:
     return out
 
 
-def build(out: Path, sample: Path = SAMPLE) -> dict[str, Path]:
-    """Write every geometric case into ``out``: ``{case name: file}``."""
+def build(out: Path, sample: Path = SAMPLE, anny: bool = True) -> dict[str, Path]:
+    """Write every case into ``out`` (the generated bodies too unless ``anny``
+    is False): ``{case name: file}``."""
     import trimesh
 
     out.mkdir(parents=True, exist_ok=True)
@@ -163,14 +162,14 @@ def build(out: Path, sample: Path = SAMPLE) -> dict[str, Path]:
     plane = trimesh.creation.box(extents=[600.0, 0.0, 1650.0])
     plane.apply_translation([0.0, 0.0, 825.0])
     files["vertical_plane"] = _mesh(out / "vertical_plane.ply", plane.vertices, plane.faces)
-    for c in CASES:
-        if c.anny:
-            files[c.name] = BODIES / f"{c.name}.ply"
+    if anny:
+        files.update(make_anny_bodies(out))
     return files
 
 
-def make_anny_bodies(out: Path = BODIES) -> None:
-    """Generate the committed bodies with anny, in the samples' topology."""
+def make_anny_bodies(out: Path) -> dict[str, Path]:
+    """Generate the bodies of the ``anny`` cases into ``out``, in the samples'
+    topology: ``{case name: file}``."""
     sys.path.insert(0, str(ROOT / "examples"))
     import torch
 
@@ -189,24 +188,20 @@ def make_anny_bodies(out: Path = BODIES) -> None:
         "age_12": ({"age": 0.36}, mtb.BodySpec("age_12", "normal")),
     }
     out.mkdir(parents=True, exist_ok=True)
+    files = {}
     for name, (ph, spec) in specs.items():
         body = maker.build({**samples[1]["phenotypes"], **ph}, mss.SAMPLES[1], spec)
-        _mesh(out / f"{name}.ply", np.asarray(body.vertices, dtype=np.float32), body.faces)
-        print(f"{name}: {len(body.vertices)} vertices, stature {np.ptp(body.vertices[:, 2]):.0f} mm")
+        files[name] = _mesh(out / f"{name}.ply", np.asarray(body.vertices, dtype=np.float32), body.faces)
+    return files
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--out", type=Path, help="write the geometric cases here")
-    ap.add_argument("--anny", action="store_true", help="make the committed anny bodies again")
+    ap.add_argument("--out", type=Path, required=True, help="write the cases here")
+    ap.add_argument("--no-anny", action="store_true", help="leave out the bodies made with anny")
     args = ap.parse_args(argv)
-    if args.anny:
-        make_anny_bodies()
-    if args.out:
-        for name, path in build(args.out).items():
-            print(f"{name}: {path}")
-    if not (args.anny or args.out):
-        ap.error("nothing to do: give --out DIR and/or --anny")
+    for name, path in build(args.out, anny=not args.no_anny).items():
+        print(f"{name}: {path}")
     return 0
 
 
