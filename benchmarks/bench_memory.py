@@ -1,8 +1,8 @@
 """Peak memory of ``scanblock landmarks`` and ``scanblock run`` on large scans.
 
 The bundled average sample is subdivided (Loop subdivision, as in
-``bench_sections.py``) to at least 0.7 times each ``--sizes`` value and written as
-binary PLY; each command runs in a fresh process and its peak resident memory
+``bench_sections.py``) past each ``--sizes`` value and simplified to it (quadric
+decimation, ``pip install fast-simplification``), and written as binary PLY; each command runs in a fresh process and its peak resident memory
 (``ru_maxrss`` of the child) and wall time are printed.  Targets (issue #18): a
 2M-vertex scan under 1.2 GB for ``landmarks`` and under 2 GB for ``run``.
 
@@ -12,6 +12,7 @@ binary PLY; each command runs in a fresh process and its peak resident memory
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import resource
 import subprocess
@@ -53,7 +54,10 @@ def main() -> None:
     exe = [sys.executable, "-m", "scanblock"]
     with tempfile.TemporaryDirectory() as tmp:
         for n in parse_sizes(args.sizes):
-            path = make_mesh(n, Path(tmp))
+            # made in a fresh process: this one stays small, so its forked helper's
+            # size (which ru_maxrss counts) does not hide the command's own peak
+            with multiprocessing.get_context("spawn").Pool(1) as pool:
+                path = pool.apply(make_mesh, (n, Path(tmp), True))
             nv = int(path.stem.split("_")[1])
             for c in args.commands.split(","):
                 out = Path(tmp) / f"out_{nv}_{c}"

@@ -16,6 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import trimesh
 from threadpoolctl import threadpool_limits
 
@@ -24,12 +25,20 @@ from surfacing import body_sections, load_scan, prepare_scan
 SAMPLE = Path(__file__).resolve().parent.parent / "examples" / "data" / "female_average.ply"
 
 
-def make_mesh(target: int, folder: Path) -> Path:
-    """The sample subdivided until it has at least ``target`` vertices (or decimated)."""
+def make_mesh(target: int, folder: Path, exact: bool = False) -> Path:
+    """The sample subdivided until it has at least 0.7 times ``target`` vertices;
+    with ``exact``, subdivided past it and then simplified to ``target`` vertices
+    (quadric decimation: needs ``pip install fast-simplification``)."""
     m = trimesh.load(SAMPLE, process=False)
     v, f = m.vertices, m.faces
-    while len(v) < 0.7 * target:
+    while len(v) < (1.0 if exact else 0.7) * target:
         v, f = trimesh.remesh.subdivide_loop(v, f, iterations=1)
+    if exact and len(v) > 1.01 * target:
+        import fast_simplification
+
+        v, f = fast_simplification.simplify(np.asarray(v, np.float32), np.asarray(f, np.int32),
+                                            target_reduction=1.0 - 2.0 * target / len(f))
+        v, f = np.asarray(v, np.float64), np.asarray(f, np.int64)
     path = folder / f"body_{len(v)}.ply"
     trimesh.Trimesh(v, f, process=False).export(path)
     return path

@@ -3,6 +3,7 @@ fitted lazily, plus arbitrary plane sections restricted to a body region."""
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import replace
 from functools import cached_property
 
@@ -21,6 +22,11 @@ from surfacing import (
 )
 from surfacing.cleaning import compact
 
+#: The most scan regions :meth:`Body.region` keeps (the least recently used goes
+#: first): the finders ask for a few regions many times each, one family after the
+#: other, and each region is a copy of part of the scan.
+REGIONS_KEPT = 4
+
 
 class Body:
     """Sections of one canonical scan, computed once and shared by all finders.
@@ -37,7 +43,7 @@ class Body:
         self.section_params = sections
         self.fit_params = fit
         self._curves: dict[int, SectionCurve | None] = {}
-        self._regions: dict[tuple[float, float], Scan] = {}
+        self._regions: OrderedDict[tuple, Scan] = OrderedDict()
 
     @cached_property
     def stack(self) -> list[Section]:
@@ -69,7 +75,9 @@ class Body:
         """The part of the scan between two heights, optionally within ``radius``
         of a vertical axis through ``centre`` (faster plane sections)."""
         key = (round(z_lo, 1), round(z_hi, 1), None if centre is None else tuple(np.round(centre[:2], 1)), radius)
-        if key not in self._regions:
+        if key in self._regions:
+            self._regions.move_to_end(key)
+        else:
             s = self.scan
             keep = (s.vertices[:, 2] >= z_lo) & (s.vertices[:, 2] <= z_hi)
             if centre is not None and radius is not None:
@@ -77,6 +85,8 @@ class Body:
                 keep &= np.einsum("ij,ij->i", d, d) <= radius * radius
             v, f, cr = compact(s.vertices, s.faces, keep, s.face_cross)
             self._regions[key] = replace(s, vertices=v, faces=f, face_cross=cr)
+            if len(self._regions) > REGIONS_KEPT:
+                self._regions.popitem(last=False)
         return self._regions[key]
 
     def section(self, plane: Plane, z_lo: float, z_hi: float, centre=None,

@@ -119,7 +119,8 @@ def remove_invalid(vertices: np.ndarray, faces: np.ndarray | None):
     n_bad = int((~finite).sum())
     if faces is None:
         return vertices[finite], None, None, n_bad, 0
-    faces = faces[_all3(finite[faces])]
+    if n_bad:
+        faces = faces[_all3(finite[faces])]
     cross = face_cross(vertices, faces)
     area2 = np.sqrt(np.einsum("ij,ij->i", cross, cross))
     scale = max(float(np.ptp(vertices[finite], axis=0).max()) if finite.any() else 1.0, 1e-30)
@@ -130,10 +131,11 @@ def remove_invalid(vertices: np.ndarray, faces: np.ndarray | None):
         & (area2 > 1e-12 * scale * scale)
     )
     n_deg = int((~ok).sum())
-    faces = faces[ok]
+    if n_deg:  # (no copies of a clean mesh: they matter at millions of faces)
+        faces, cross = faces[ok], cross[ok]
     used = np.zeros(len(vertices), dtype=bool)
     used[faces.ravel()] = True
-    v, f, cr = compact(vertices, faces, used & finite, cross[ok])
+    v, f, cr = compact(vertices, faces, used & finite, cross)
     return v, f, cr, n_bad, n_deg
 
 
@@ -271,10 +273,13 @@ def edge_defects(faces: np.ndarray) -> tuple[int, int]:
     Returns:
         (open edges, non-manifold edges).
     """
-    from .holes import edge_runs
+    from .holes import edge_keys
 
-    _, _, count = edge_runs(faces)  # per directed edge: an edge on k faces appears k times
-    return int(np.sum(count == 1)), int(np.sum(1.0 / count[count > 2]).round())
+    key = edge_keys(faces)
+    key.sort()
+    start = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
+    run = np.diff(np.append(start, len(key)))  # faces on each undirected edge
+    return int(np.sum(run == 1)), int(np.sum(run > 2))
 
 
 def point_spacing(points: np.ndarray, sample_size: int = 5000) -> float:

@@ -147,15 +147,19 @@ def apply_linear(points: np.ndarray, m: np.ndarray) -> np.ndarray:
     return (np.asarray(m, dtype=float) @ np.asarray(points, dtype=float).T).T
 
 
-def face_cross(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Unnormalised face normals (twice the area vector) of a triangle mesh."""
-    a = vertices[faces[:, 0]]
-    e1 = vertices[faces[:, 1]] - a
-    e2 = vertices[faces[:, 2]] - a
-    out = np.empty_like(e1)
-    out[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    out[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    out[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+def face_cross(vertices: np.ndarray, faces: np.ndarray, chunk: int = 500_000) -> np.ndarray:
+    """(m, 3) unnormalised face normals (twice the area vector) of a triangle mesh,
+    ``chunk`` faces at a time (the work arrays stay small at millions of faces)."""
+    out = np.empty((len(faces), 3), dtype=np.result_type(vertices.dtype, np.float64))
+    for i in range(0, len(faces), chunk):
+        f = faces[i:i + chunk]
+        a = vertices[f[:, 0]]
+        e1 = vertices[f[:, 1]] - a
+        e2 = vertices[f[:, 2]] - a
+        o = out[i:i + chunk]
+        o[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+        o[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+        o[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
     return out
 
 

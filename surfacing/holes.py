@@ -13,6 +13,18 @@ from __future__ import annotations
 import numpy as np
 
 
+def edge_keys(faces: np.ndarray) -> np.ndarray:
+    """(3m,) int64: one key per directed edge of ``faces`` (face order: edges 0-1,
+    1-2, 2-0 of each face), the same for both directions of an undirected edge.
+    Built a column at a time, so the work arrays stay a third of the result."""
+    n = np.int64(max(int(faces.max()) + 1, 1)) if len(faces) else np.int64(1)
+    key = np.empty((len(faces), 3), dtype=np.int64)
+    for c in range(3):
+        a, b = faces[:, c], faces[:, (c + 1) % 3]
+        key[:, c] = np.minimum(a, b).astype(np.int64) * n + np.maximum(a, b)
+    return key.ravel()
+
+
 def edge_runs(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Every directed edge of ``faces`` with how many faces share its undirected edge.
 
@@ -28,8 +40,7 @@ def edge_runs(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     a = faces.ravel()
     b = faces[:, [1, 2, 0]].ravel()
-    n = np.int64(max(int(faces.max()) + 1, 1)) if len(faces) else np.int64(1)
-    key = np.minimum(a, b).astype(np.int64) * n + np.maximum(a, b)
+    key = edge_keys(faces)
     order = np.argsort(key, kind="stable")
     ks = key[order]
     del key

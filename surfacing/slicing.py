@@ -103,6 +103,14 @@ def _break_cycles(nxt: np.ndarray, max_len: int) -> np.ndarray:
     return cyc
 
 
+#: Most (face, plane) crossings :func:`slice_mesh` handles in one pass; a family
+#: with more is cut in groups of consecutive planes (same result, bounded memory:
+#: each crossing costs ~200 bytes of work arrays).
+MAX_CROSSINGS = 400_000
+
+_EMPTY = Chains(np.zeros((0, 3)), np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, bool))
+
+
 def slice_mesh(
     vertices: np.ndarray,
     faces: np.ndarray,
@@ -123,9 +131,8 @@ def slice_mesh(
     """
     normal = np.asarray(normal, dtype=np.float64)
     offsets = np.asarray(offsets, dtype=np.float64)
-    empty = Chains(np.zeros((0, 3)), np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, bool))
     if len(faces) == 0 or len(offsets) == 0:
-        return empty
+        return _EMPTY
     d = vertices @ normal
     fd = d[faces]
     # elementwise over the three columns: numpy's axis-1 reduce of length 3 is ~10x slower
@@ -138,7 +145,35 @@ def slice_mesh(
     cnt = np.maximum(k1 - k0, 0)
     total = int(cnt.sum())
     if total == 0:
-        return empty
+        return _EMPTY
+    if total <= MAX_CROSSINGS:
+        return _slice(vertices, faces, offsets, d, fd, k0, cnt, total)
+    # per plane: its crossings (a face crossing planes k0..k1-1 adds one to each)
+    per_plane = np.cumsum(np.bincount(k0, minlength=len(offsets) + 1)
+                          - np.bincount(k1, minlength=len(offsets) + 1))[:len(offsets)]
+    parts, g0, acc = [], 0, 0
+    for k, c in enumerate(per_plane.tolist() + [None]):
+        if c is None or (acc + c > MAX_CROSSINGS and k > g0):
+            sel = np.flatnonzero((k0 < k) & (k1 > g0))
+            kk = np.clip(k0[sel], g0, k) - g0
+            ck = np.minimum(k1[sel], k) - g0 - kk
+            part = _slice(vertices, faces[sel], offsets[g0:k], d, fd[sel], kk, ck, int(ck.sum()))
+            parts.append(Chains(part.points, part.starts, part.plane + g0, part.closed))
+            g0, acc = k, 0
+        if c is not None:
+            acc += c
+    return Chains(np.vstack([p.points for p in parts]),
+                  np.concatenate([[0]] + [p.starts[1:] + sum(len(q.points) for q in parts[:i])
+                                          for i, p in enumerate(parts)]).astype(np.int64),
+                  np.concatenate([p.plane for p in parts]), np.concatenate([p.closed for p in parts]))
+
+
+def _slice(vertices: np.ndarray, faces: np.ndarray, offsets: np.ndarray, d: np.ndarray, fd: np.ndarray,
+           k0: np.ndarray, cnt: np.ndarray, total: int) -> Chains:
+    """The chains of the planes ``offsets``: faces (F, 3) with their corner offsets
+    ``fd`` (F, 3), first plane crossed ``k0`` and number of planes crossed ``cnt``."""
+    if total == 0:
+        return _EMPTY
     fidx = np.repeat(np.arange(len(faces)), cnt)
     first = np.repeat(np.cumsum(cnt) - cnt, cnt)
     kidx = np.repeat(k0, cnt) + (np.arange(total) - first)

@@ -37,6 +37,9 @@ DEVIATION_MIN_AROUND = 360
 DEVIATION_ROW_MM = 2.0
 #: Spacing of the sections that tell a surface's own scan points (mm).
 OWN_POINTS_SPACING_MM = 1.0
+#: How far beyond its height range the scan is kept for a surface's sections (mm):
+#: only the faces reaching into the range and this band are sectioned.
+RANGE_BAND_MM = 20.0
 
 
 @dataclass(frozen=True)
@@ -177,6 +180,19 @@ def loft(loops: list[tuple[float, np.ndarray]], params: SurfaceParams = SurfaceP
     return BSplineSurface(ctrl3, tv, (float(zs[0]), float(zs[-1])), label)
 
 
+def _in_range(scan: Scan, z_lo: float, z_hi: float) -> np.ndarray:
+    """(n,) bool: the vertices of every face (every point, for a cloud) that reaches
+    between two heights, so the sections between them are those of the whole scan."""
+    z = scan.vertices[:, 2]
+    if scan.faces is None:
+        return (z >= z_lo) & (z <= z_hi)
+    fz = z[scan.faces]
+    hit = (fz.max(axis=1) >= z_lo) & (fz.min(axis=1) <= z_hi)
+    keep = np.zeros(len(z), dtype=bool)
+    keep[scan.faces[hit].ravel()] = True
+    return keep
+
+
 def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plane, ...] = (),
                     params: SurfaceParams = SurfaceParams(), sections: SectionParams = SectionParams(),
                     fit: FitParams = FitParams(), label: str = "torso",
@@ -198,7 +214,7 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
     if not z_hi - z_lo > MIN_SECTIONS * params.section_spacing_mm:
         raise ParameterError(f"the {label} surface range {z_lo:.0f}-{z_hi:.0f} mm is too short")
     v = scan.vertices
-    keep = np.ones(len(v), dtype=bool)
+    keep = _in_range(scan, z_lo - RANGE_BAND_MM, z_hi + RANGE_BAND_MM)
     for pl in cut_planes:
         keep &= ((v - np.asarray(pl.origin)) @ np.asarray(pl.normal) <= 0.0) | (v[:, 2] <= cut_from_z)
     if keep.all():
@@ -235,5 +251,7 @@ def own_points(scan: Scan, z_lo: float, z_hi: float, sections: SectionParams = S
     cand = v[(v[:, 2] >= z_lo) & (v[:, 2] <= z_hi)]
     if not loops or not len(cand):
         return cand[:0]
-    d, _ = cKDTree(np.vstack(loops)).query(cand)
+    # bounded: an unbounded nearest-neighbour query over dense, nearly planar loops
+    # is very slow for the arm points far from every loop (19 s for 220k points at 778k vertices)
+    d, _ = cKDTree(np.vstack(loops)).query(cand, distance_upper_bound=np.nextafter(reach_mm, np.inf))
     return cand[d <= reach_mm]

@@ -65,3 +65,19 @@ def test_ranges_are_in_the_json_and_bad_tolerances_are_refused(landmark_results)
     assert d["details"]["axilla_left"]["height_range_canonical_mm"] is None
     with pytest.raises(ParameterError):
         LandmarkParams().with_overrides({"confidence.flat_tolerance_mm": 0.0})
+
+
+def test_the_region_cache_is_bounded_and_gives_the_same_regions(sample_scans):
+    from landmarks.body import REGIONS_KEPT, Body
+
+    body = Body(sample_scans["female_average"])
+    first = body.region(900.0, 1200.0)
+    for k in range(REGIONS_KEPT + 3):
+        body.region(1000.0 + 10 * k, 1300.0)
+    assert len(body._regions) == REGIONS_KEPT
+    again = body.region(900.0, 1200.0)  # evicted, cut again
+    assert again is not first
+    assert np.array_equal(again.vertices, first.vertices) and np.array_equal(again.faces, first.faces)
+    assert body.region(900.0, 1200.0) is again  # the most recent is kept
+    z = first.vertices[:, 2]
+    assert z.min() >= 900.0 and z.max() <= 1200.0

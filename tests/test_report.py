@@ -220,3 +220,20 @@ def test_page_renders_in_chromium(report, result):
         c = np.array(to_rgb(CURVE_COLOURS[name])) * 255
         near = (np.abs(view - c).max(axis=2) < 30).sum()
         assert near > 80, (name, near)  # the curve is drawn over the body
+
+
+def test_pictures_draw_a_dense_scan_thinned_and_a_window_whole(result):
+    from scanblock.report.pictures import MAX_PICTURE_POINTS, _drawn_points, _project
+
+    v = result.scan.vertices
+    dense = np.repeat(v, -(-3 * MAX_PICTURE_POINTS // len(v)), axis=0)  # a scan over 3x the cap
+    drawn = _drawn_points(dense, "front")
+    assert MAX_PICTURE_POINTS / 2 < len(drawn) <= MAX_PICTURE_POINTS
+    assert np.isin(drawn, dense).all()
+    assert np.array_equal(_drawn_points(v, "front"), v)  # a scan under the cap: every point
+    window = (-150.0, 150.0, 1200.0, 1500.0)
+    q = _project(v, "front")
+    inside = v[(q[:, 0] >= window[0]) & (q[:, 0] <= window[1]) & (q[:, 1] >= window[2]) & (q[:, 1] <= window[3])]
+    kept = _drawn_points(v, "front", window)
+    assert len(kept) < len(v) and len(inside) > 100
+    assert {tuple(p) for p in inside} <= {tuple(p) for p in kept}  # nothing in the window is lost

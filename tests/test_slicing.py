@@ -31,3 +31,27 @@ def test_tilted_section_of_cylinder_is_an_ellipse():
     c = ClosedCurve.fit(loop.points)
     b = 150.0 / np.cos(np.radians(20.0))
     assert c.length == pytest.approx(ellipse_perimeter(150.0, b), rel=1e-3)
+
+
+def test_a_family_cut_in_groups_of_planes_is_the_same(monkeypatch):
+    """Above MAX_CROSSINGS the planes are cut a group at a time (bounded memory):
+    every chain, open or closed, comes out the same, in the same order."""
+    import surfacing.slicing as slicing
+
+    a = trimesh.creation.icosphere(4, radius=200.0)
+    b = trimesh.creation.icosphere(3, radius=80.0)
+    b.apply_translation([320.0, 0.0, 40.0])
+    m = trimesh.util.concatenate([a, b])
+    faces = np.delete(m.faces, np.random.default_rng(3).choice(len(m.faces), 40, replace=False), axis=0)
+    normal = np.array([0.2, -0.1, 1.0]) / np.linalg.norm([0.2, -0.1, 1.0])
+    offsets = np.arange(-210.0, 210.0, 1.5)
+    whole = slice_mesh(m.vertices, faces, normal, offsets)
+    assert (~whole.closed).any() and whole.closed.any()  # the holes leave open chains
+    calls = []
+    inner = slicing._slice
+    monkeypatch.setattr(slicing, "_slice", lambda *args: calls.append(1) or inner(*args))
+    monkeypatch.setattr(slicing, "MAX_CROSSINGS", 2_000)
+    grouped = slice_mesh(m.vertices, faces, normal, offsets)
+    assert len(calls) > 5
+    for k in ("points", "starts", "plane", "closed"):
+        assert np.array_equal(getattr(whole, k), getattr(grouped, k)), k

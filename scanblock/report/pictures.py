@@ -14,6 +14,9 @@ import numpy as np
 VIEWS = {"front": (0, 1.0, 1, -1.0), "side": (1, 1.0, 0, 1.0), "back": (0, -1.0, 1, 1.0)}
 #: Scale of the block picture (1.25 pixels per mm at 100 dpi).
 BLOCK_MM_PER_INCH = 80.0
+#: Most scan points drawn in one view (a denser scan is thinned: its points would
+#: overlap on screen and only cost drawing time and memory).
+MAX_PICTURE_POINTS = 60_000
 CURVE_COLOURS = {"neck_line": "tab:red", "neck_min_girth": "tab:pink", "armscye_left": "tab:green",
                  "armscye_right": "tab:green", "waistline": "tab:blue"}
 
@@ -29,14 +32,29 @@ def _visible(p: np.ndarray, view: str) -> np.ndarray:
     return ds * p[:, d] >= -20.0
 
 
+def _drawn_points(vertices: np.ndarray, view: str, window=None, max_points: int = MAX_PICTURE_POINTS
+                  ) -> np.ndarray:
+    """The scan points a view draws: those in the window (with a margin), every
+    k-th of them if there are more than ``max_points`` (deterministic)."""
+    v = vertices
+    if window is not None:
+        q = _project(v, view)
+        m = 0.1 * max(window[1] - window[0], window[3] - window[2])
+        v = v[(q[:, 0] >= window[0] - m) & (q[:, 0] <= window[1] + m)
+              & (q[:, 1] >= window[2] - m) & (q[:, 1] <= window[3] + m)]
+    return v[::max(1, -(-len(v) // max_points))]
+
+
 def draw_view(ax, result, view: str, window=None, sections_every: int = 10, label_size: float = 6.0) -> None:
     """One view of the scan (points shaded by depth), its curves and landmarks."""
-    v = result.scan.vertices
     _, _, d, ds = VIEWS[view]
+    whole = ds * result.scan.vertices[:, d]  # the shading spans the whole body's depth, drawn or not
+    v = _drawn_points(result.scan.vertices, view, window)
     q = _project(v, view)
     depth = ds * v[:, d]
     order = np.argsort(depth)
-    ax.scatter(q[order, 0], q[order, 1], s=1.0, c=depth[order], cmap="Greys", alpha=0.7, linewidths=0)
+    ax.scatter(q[order, 0], q[order, 1], s=1.0, c=depth[order], cmap="Greys", alpha=0.7, linewidths=0,
+               vmin=float(whole.min()), vmax=float(whole.max()))
     body = result.body
     if body is not None:
         for i in range(0, len(body.heights), sections_every):

@@ -67,23 +67,32 @@ def _cluster(vertices: np.ndarray, faces: np.ndarray, cell: float) -> tuple[np.n
     return vertices[rep[used]], f.reshape(-1, 3)
 
 
+def _area(vertices: np.ndarray, faces: np.ndarray, chunk: int = 250_000) -> float:
+    """Total area of the faces, a chunk of faces at a time (bounded memory)."""
+    total = 0.0
+    for i in range(0, len(faces), chunk):
+        a, b, c = (vertices[faces[i:i + chunk, k]] for k in range(3))
+        total += 0.5 * float(np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
+    return total
+
+
 def decimate(vertices: np.ndarray, faces: np.ndarray, max_faces: int = MAX_VIEW_FACES
              ) -> tuple[np.ndarray, np.ndarray]:
     """(vertices, faces) of at most ``max_faces`` triangles, by vertex clustering on
-    a grid coarsened until the mesh is small enough (deterministic; the vertices
-    kept are scan vertices).  A mesh already small enough is returned as it is."""
+    a grid coarsened until the mesh is small enough, each coarser grid clustering
+    the last one's mesh (deterministic; the vertices kept are scan vertices).
+    A mesh already small enough is returned as it is."""
     vertices = np.asarray(vertices, float)
     faces = np.asarray(faces, np.int64)
     if len(faces) <= max_faces:
         return vertices, faces
-    a, b, c = (vertices[faces[:, k]] for k in range(3))
-    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
+    area = _area(vertices, faces)
     cell = np.sqrt(2.0 * area / max_faces)  # a grid of cell h meshes a surface of area A in ~2A/h^2 triangles
-    while True:
-        v, f = _cluster(vertices, faces, cell)
-        if len(f) <= max_faces:
-            return v, f
+    v, f = _cluster(vertices, faces, cell)
+    while len(f) > max_faces:  # coarser, from the clustered mesh (its vertices are scan vertices)
         cell *= 1.1
+        v, f = _cluster(v, f, cell)
+    return v, f
 
 
 def _vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
