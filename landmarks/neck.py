@@ -269,8 +269,8 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
         planes = (_best_plane(key), Plane.make(0.5 * (front + back), n_fb if n_fb[2] >= 0 else -n_fb, (1.0, 0.0, 0.0)), pl)
         neck_line = next((c for c in (_on_surface(body, q, np.vstack([allp, key]), p, best_g) for q in planes)
                           if c is not None), None)
-        # side neck points on the surface curve of the half that holds mid depth
-        y_mid = 0.5 * (front[1] + back[1])
+        # side neck points on the surface curve of the half that holds that depth
+        y_mid = front[1] + p.side_depth_fraction * (back[1] - front[1])
         if y_mid < y_cut and fsec is not None:
             half = body.fit_loop(fplane, fsec.points)
         else:
@@ -284,11 +284,11 @@ def find_neck(body: Body, p: NeckParams, deviation: float | None = None,
                 # method's own deviation; a profile's parameter rule was calibrated without it)
                 on_neck = on_neck or side_points(low, y_mid, float(cen[0]))
                 alt = on_neck[i] if on_neck[i] is not None else (side_l0, side_r0)[i]
-                out[lid] = Landmark.at(lid, alt, "step-3 section at half the depth (the neck line runs over the "
+                out[lid] = Landmark.at(lid, alt, "step-3 section at the side depth (the neck line runs over the "
                                        "shoulder)", (f"the neck line's side point lay {off:.0f} mm from the neck "
                                                      f"centre, beyond the neck's {half_width:.0f} mm",))
             elif pt is not None:
-                out[lid] = Landmark.at(lid, pt, "neck line at half the depth between front and back neck points")
+                out[lid] = Landmark.at(lid, pt, "neck line at the side depth between front and back neck points")
             else:
                 out[lid] = Landmark.missing(lid, "the neck line does not reach mid depth on this side")
     except (ParameterError, np.linalg.LinAlgError) as exc:

@@ -64,6 +64,9 @@ class NeckParams(Params, group="neck", relations=(("tilt_step_deg", "<=", "tilt_
             the horizontal minimum is a stray loop, not the neck.
         temporary_side: the step-3 section's left and right points: "extreme"
             along +-x, or "mid_depth" on the coronal plane through its centroid.
+        side_depth_fraction: the side neck points lie on the neck line where it
+            crosses the coronal plane this fraction of the depth from the front
+            neck point to the back neck point (study: 0.5, half the depth).
     """
 
     search_from_top_mm: tuple[float, float] = span((150.0, 350.0), ge=0.0, le=1000.0)
@@ -90,6 +93,7 @@ class NeckParams(Params, group="neck", relations=(("tilt_step_deg", "<=", "tilt_
     refine_sections: int = param(5, ge=0, le=100)
     min_tilted_fraction: float = param(0.5, ge=0.0, lt=1.0)
     temporary_side: str = param("extreme", choices=("extreme", "mid_depth"))
+    side_depth_fraction: float = param(0.5, ge=0.2, le=0.8)
 
 
 @dataclass(frozen=True)
