@@ -3,12 +3,49 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 
-from surfacing import FitParams, ScanblockError, SectionParams, source_date
-
 from . import __version__
+
+
+class _Default:
+    """An option's default read from the library only when it is used or shown
+    (``--help``), so that building the parser imports no package of the method.
+
+    Args:
+        module: the module holding the value.
+        name: the value's name there, or ``Class.field`` for a field of a
+            parameter class's defaults.
+    """
+
+    def __init__(self, module: str, name: str) -> None:
+        self.module, self.name = module, name
+
+    def value(self):
+        """The default value."""
+        obj = importlib.import_module(self.module)
+        head, _, field = self.name.partition(".")
+        obj = getattr(obj, head)
+        return getattr(obj(), field) if field else obj
+
+    def __str__(self) -> str:
+        return f"{self.value():g}"
+
+    def __float__(self) -> float:
+        return float(self.value())
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, ``scanblock: error: ...``
+    (the subcommand's usage is on ``--help``), exit status 2."""
+
+    def error(self, message: str):  # noqa: D102 -- argparse's hook
+        name = self.prog.split()[-1]
+        where = "" if name == "scanblock" else f"{name}: "
+        sys.stderr.write(f"scanblock: error: {where}{' '.join(message.split())} (see --help)\n")
+        sys.exit(2)
 
 
 def _add_frame_options(p: argparse.ArgumentParser) -> None:
@@ -52,10 +89,6 @@ def _landmark_kwargs(args) -> dict:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .validation import DEFAULT_TOLERANCE_MM
-
-    from .options import OneLineParser
-
     ap = OneLineParser(
         prog="scanblock",
         description="3D body scan to CAD-ready geometry: B-spline sections, landmarks, measurements, bodice block.",
@@ -76,9 +109,9 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sections", help=helptext, description=helptext)
     _add_scan_options(p)
     p.add_argument("--out", required=True, help="output folder")
-    p.add_argument("--spacing", type=float, default=SectionParams().spacing_mm,
+    p.add_argument("--spacing", type=float, default=_Default("surfacing.sections", "SectionParams.spacing_mm"),
                    help="distance between horizontal sections in mm (default %(default)s)")
-    p.add_argument("--knot-spacing", type=float, default=FitParams().knot_spacing_mm,
+    p.add_argument("--knot-spacing", type=float, default=_Default("surfacing.fitting", "FitParams.knot_spacing_mm"),
                    help="arc length between B-spline knots in mm (default %(default)s)")
     p.add_argument("--no-picture", action="store_true", help="skip sections.png")
 
@@ -189,7 +222,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--tolerance", action="append", default=[], metavar="COLUMN=VALUE",
                    help="maximum allowable error of a column, in the files' units (default: its ISO type, "
                         "else --default-tolerance)")
-    p.add_argument("--default-tolerance", type=float, default=DEFAULT_TOLERANCE_MM,
+    p.add_argument("--default-tolerance", type=float, default=_Default("scanblock.validation", "DEFAULT_TOLERANCE_MM"),
                    help="mm, for columns that are not catalogue measurements (default %(default)g: ISO heights)")
     p.add_argument("--out", help="folder for validation.md/.csv/.html and Bland-Altman PNGs (default: print)")
     p.add_argument("--no-plots", action="store_true", help="skip the Bland-Altman plots")
@@ -202,6 +235,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _cmd_sections(args) -> int:
+    from surfacing import FitParams, SectionParams
+
     from .sections import run_sections, write_sections
 
     res = run_sections(args.scan, units=args.units, up=args.up, facing=args.facing,
@@ -399,6 +434,11 @@ def main(argv: list[str] | None = None) -> int:
     if not args.command:
         ap.print_help()
         return 2
+    from surfacing import ScanblockError, source_date
+
+    for k, v in vars(args).items():
+        if isinstance(v, _Default):
+            setattr(args, k, v.value())
     try:
         source_date()  # a malformed SOURCE_DATE_EPOCH is refused before any file is written
         return _COMMANDS[args.command](args)

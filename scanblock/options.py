@@ -3,10 +3,8 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
-import sys
 from dataclasses import fields, replace
 from pathlib import Path
 from typing import Iterable
@@ -108,14 +106,3 @@ def method_overrides(items: list[str]) -> dict:
     raw = parse_assignments(items)
     p = LandmarkParams().with_overrides(raw)
     return {k: getattr(getattr(p, k.split(".", 1)[0]), k.split(".", 1)[1]) for k in raw}
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line, ``scanblock: error: ...``
-    (the subcommand's usage is on ``--help``), exit status 2."""
-
-    def error(self, message: str):  # noqa: D102 -- argparse's hook
-        name = self.prog.split()[-1]
-        where = "" if name == "scanblock" else f"{name}: "
-        sys.stderr.write(f"scanblock: error: {where}{' '.join(message.split())} (see --help)\n")
-        sys.exit(2)

@@ -57,3 +57,21 @@ def test_scanblock_import_is_light():
     code = "import sys, scanblock; print(sorted(m for m in ('surfacing', 'landmarks', 'patterns', 'numpy') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+@pytest.mark.parametrize("argv, shown, loaded", [
+    (["--version"], "scanblock ", []),
+    (["sections", "--help"], "(default 2)", ["numpy", "scipy", "surfacing"]),
+    (["validate", "--help"], "(default 4: ISO heights)", None)])
+def test_the_command_line_parser_is_light(argv, shown, loaded):
+    """``scanblock --version`` loads no package of the method, and a command's help
+    only what holds the defaults it shows (read when shown, not to build the parser)."""
+    import subprocess
+
+    code = ("import sys, runpy\nsys.argv = ['scanblock', *sys.argv[1:]]\ntry:\n"
+            "    runpy.run_module('scanblock', run_name='__main__')\nexcept SystemExit:\n    pass\n"
+            "print(sorted(m for m in ('surfacing', 'landmarks', 'patterns', 'numpy', 'scipy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, check=True).stdout
+    assert shown in " ".join(out.split())
+    if loaded is not None:
+        assert out.strip().splitlines()[-1] == str(loaded)
