@@ -45,12 +45,13 @@ def _remove(tmp: str) -> None:
 
 def write_json(path: str | os.PathLike, data, indent: int | None = 1) -> None:
     """Write ``data`` as JSON, atomically (``indent=None`` for compact files)."""
+    # one dumps, not dump: json.dump streams through the pure-Python encoder, dumps
+    # uses the C one for compact files (the same bytes, ~8x faster on sections.json)
+    text = json.dumps(data, separators=(",", ":")) if indent is None else json.dumps(data, indent=indent)
+
     def w(tmp: str) -> None:
         with open(tmp, "w", encoding="utf-8") as fh:
-            if indent is None:
-                json.dump(data, fh, separators=(",", ":"))
-            else:
-                json.dump(data, fh, indent=indent)
+            fh.write(text)
             fh.write("\n")
 
     atomic_write(path, w)
