@@ -82,6 +82,22 @@ class Scan:
         return self.faces is None
 
     @cached_property
+    def face_cells(self):
+        """The faces grouped by grid cell (:class:`surfacing.slicing.FaceCells`), for
+        sections by single planes (kept with the scan: a body region is cut many times)."""
+        from .slicing import FaceCells
+
+        return FaceCells.build(self.vertices, self.faces)
+
+    def plane_cells(self):
+        """:attr:`face_cells` from the second single-plane section of this scan on,
+        None before (building them costs about two sections; a region cut once is
+        faster without)."""
+        n = self.__dict__.get("_plane_cuts", 0) + 1
+        self.__dict__["_plane_cuts"] = n  # a count, not part of the scan's value
+        return self.face_cells if n >= 2 else None
+
+    @cached_property
     def stature(self) -> float:
         """Height of the highest point above the floor, mm."""
         return float(self.vertices[:, 2].max())

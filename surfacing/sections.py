@@ -14,7 +14,7 @@ from .fitting import FitParams
 from .params import Params, param
 from .planes import Plane
 from .scan import Scan
-from .slicing import slab_points, slice_mesh
+from .slicing import FaceCells, slab_points, slice_mesh
 
 
 @dataclass(frozen=True)
@@ -253,8 +253,8 @@ def _order_cloud_loops(pts2: np.ndarray, params: SectionParams, radius: float | 
 
 
 def _plane_family_loops(scan: Scan, normal: np.ndarray, offsets: np.ndarray, xdir: np.ndarray,
-                        params: SectionParams) -> list[tuple[Plane, list[Loop]]]:
-    """Loops of every plane x . normal = offset."""
+                        params: SectionParams, cells: FaceCells | None = None) -> list[tuple[Plane, list[Loop]]]:
+    """Loops of every plane x . normal = offset (``cells``: see :func:`slice_mesh`)."""
     planes = [Plane.make(normal * off, normal, xdir) for off in offsets]
     out = []
     if scan.is_point_cloud:
@@ -267,7 +267,7 @@ def _plane_family_loops(scan: Scan, normal: np.ndarray, offsets: np.ndarray, xdi
         for pl, pts in zip(planes, slabs):
             out.append((pl, _order_cloud_loops(pl.to_local(pts), params, gap)))
         return out
-    chains = slice_mesh(scan.vertices, scan.faces, normal, offsets)
+    chains = slice_mesh(scan.vertices, scan.faces, normal, offsets, cells)
     for pl, ch in zip(planes, chains.by_plane(len(offsets))):
         out.append((pl, close_chains([(pl.to_local(p), c) for p, c in ch], params)))
     return out
@@ -330,7 +330,8 @@ def plane_section(scan: Scan, plane: Plane, params: SectionParams = SectionParam
     """Section by one arbitrary plane; the loop around the plane's origin (or
     nearest to it) is labelled "torso"."""
     n = np.asarray(plane.normal)
-    (pl0, loops), = _plane_family_loops(scan, n, np.array([plane.offset]), np.asarray(plane.xdir), params)
+    cells = None if scan.faces is None else scan.plane_cells()
+    (pl0, loops), = _plane_family_loops(scan, n, np.array([plane.offset]), np.asarray(plane.xdir), params, cells)
     # express in the given plane's own origin
     shift = plane.to_local(pl0.to_world(np.zeros((1, 2))))[0]
     loops = [Loop(lp.points + shift, lp.bridged, lp.gap_mm) for lp in loops]

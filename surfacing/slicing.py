@@ -46,6 +46,57 @@ class Chains:
         return out
 
 
+@dataclass(frozen=True, eq=False)
+class FaceCells:
+    """The faces of a mesh grouped by the grid cell of their first corner, each
+    cell with a sphere holding all its faces: a plane that misses a cell's sphere
+    crosses none of its faces, so one plane's section need look at the faces of
+    the few cells it passes through only.
+
+    Attributes:
+        order: (F,) face indices, cell after cell.
+        starts: (C + 1,) offsets into ``order``; cell i is ``order[starts[i]:starts[i + 1]]``.
+        centres: (C, 3) the cells' centres.
+        radii: (C,) the spheres' radii.
+    """
+
+    order: np.ndarray
+    starts: np.ndarray
+    centres: np.ndarray
+    radii: np.ndarray
+
+    @classmethod
+    def build(cls, vertices: np.ndarray, faces: np.ndarray, cell: float = 40.0) -> "FaceCells":
+        """Group ``faces`` (F, 3) of ``vertices`` (V, 3) by a grid of ``cell``."""
+        first = vertices[faces[:, 0]]
+        g = np.floor((first - first.min(axis=0)) / cell).astype(np.int64)
+        size = g.max(axis=0) + 1
+        _, label = np.unique((g[:, 0] * size[1] + g[:, 1]) * size[2] + g[:, 2], return_inverse=True)
+        label = label.ravel()
+        order = np.argsort(label, kind="stable")
+        counts = np.bincount(label)
+        starts = np.concatenate([[0], np.cumsum(counts)])
+        centres = np.column_stack([np.bincount(label, first[:, a]) for a in range(3)]) / counts[:, None]
+        far = np.zeros(len(faces))
+        for k in range(3):
+            far = np.maximum(far, np.linalg.norm(vertices[faces[:, k]] - centres[label], axis=1))
+        radii = np.zeros(len(counts))
+        np.maximum.at(radii, label, far)
+        return cls(order, starts, centres, radii * (1.0 + 1e-9) + 1e-9)  # a hair over: rounding
+
+    def near(self, normal: np.ndarray, lo: float, hi: float) -> np.ndarray | None:
+        """Indices, ascending, of the faces that may cross a plane ``x . normal = t``
+        for some t in [lo, hi]; None when that is more than half of them (all are
+        looked at then: picking them would cost more than it saves)."""
+        d = self.centres @ normal
+        hit = np.flatnonzero((d + self.radii >= lo) & (d - self.radii <= hi))
+        sizes = self.starts[hit + 1] - self.starts[hit]
+        if 2 * int(sizes.sum()) > len(self.order):
+            return None
+        parts = [self.order[self.starts[i]:self.starts[i + 1]] for i in hit]
+        return np.sort(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
+
+
 # Lookup tables indexed by the 3-bit "corner is above" code of a crossing face.
 _LONE = np.array([0, 0, 1, 2, 2, 1, 0, 0], dtype=np.int64)
 _LONE_ABOVE = np.array([False, True, True, False, True, False, False, False])
@@ -116,6 +167,7 @@ def slice_mesh(
     faces: np.ndarray,
     normal: np.ndarray,
     offsets: np.ndarray,
+    cells: FaceCells | None = None,
 ) -> Chains:
     """Cut a triangle mesh with the planes ``x . normal = offset``.
 
@@ -124,6 +176,9 @@ def slice_mesh(
         faces: (F, 3) consistently wound triangles.
         normal: unit plane normal shared by all planes.
         offsets: (K,) plane offsets along ``normal``, ascending.
+        cells: :class:`FaceCells` of the same faces: only the faces of the cells
+            the planes pass through are looked at (the same result, faster for a
+            few planes through a large mesh).
 
     Returns:
         The polylines of every plane; loops of a consistently wound mesh share
@@ -133,6 +188,11 @@ def slice_mesh(
     offsets = np.asarray(offsets, dtype=np.float64)
     if len(faces) == 0 or len(offsets) == 0:
         return _EMPTY
+    near = None if cells is None else cells.near(normal, float(offsets[0]), float(offsets[-1]))
+    if near is not None:
+        faces = faces[near]
+        if len(faces) == 0:
+            return _EMPTY
     d = vertices @ normal
     fd = d[faces]
     # elementwise over the three columns: numpy's axis-1 reduce of length 3 is ~10x slower

@@ -55,3 +55,28 @@ def test_a_family_cut_in_groups_of_planes_is_the_same(monkeypatch):
     assert len(calls) > 5
     for k in ("points", "starts", "plane", "closed"):
         assert np.array_equal(getattr(whole, k), getattr(grouped, k)), k
+
+
+def test_cutting_only_the_cells_a_plane_passes_through_is_the_same():
+    """FaceCells: a single plane looks at the faces of the grid cells it passes
+    through only; every chain comes out the same, for planes of any tilt."""
+    from surfacing.slicing import FaceCells
+
+    m = trimesh.creation.icosphere(5, radius=300.0)
+    m.vertices[:, 2] *= 2.5  # a tall body-like ellipsoid
+    faces = np.delete(m.faces, np.random.default_rng(5).choice(len(m.faces), 30, replace=False), axis=0)
+    cells = FaceCells.build(m.vertices, faces, cell=40.0)
+    assert np.array_equal(np.sort(cells.order), np.arange(len(faces)))
+    rng = np.random.default_rng(11)
+    picked = 0
+    for _ in range(25):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        off = np.array([rng.uniform(-250.0, 250.0)])
+        near = cells.near(n, off[0], off[0])
+        picked += near is not None and len(near) < len(faces) / 3
+        whole = slice_mesh(m.vertices, faces, n, off)
+        fast = slice_mesh(m.vertices, faces, n, off, cells)
+        for k in ("points", "starts", "plane", "closed"):
+            assert np.array_equal(getattr(whole, k), getattr(fast, k)), k
+    assert picked > 15  # most planes looked at a small part of the mesh
