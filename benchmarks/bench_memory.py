@@ -12,7 +12,6 @@ decimation, ``pip install fast-simplification``), and written as binary PLY; eac
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import os
 import resource
 import subprocess
@@ -21,14 +20,15 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench_sections import make_mesh, parse_sizes
+from bench_sections import make_mesh_apart, parse_sizes
 
 TARGET_MB = {"landmarks": 1200, "run": 2000}
 
 
 def peak_of(cmd: list[str]) -> tuple[float, float, int]:
     """(peak resident MB, seconds, exit status) of ``cmd`` run on its own:
-    a forked helper runs it, so the peak is that command's alone."""
+    a forked helper runs it, so the peak is that command's, plus the pages of this
+    process that the fork copies (keep it small: :func:`make_mesh_apart`)."""
     r, w = os.pipe()
     pid = os.fork()
     if pid == 0:  # the helper: run the command, report its children's peak
@@ -54,10 +54,7 @@ def main() -> None:
     exe = [sys.executable, "-m", "scanblock"]
     with tempfile.TemporaryDirectory() as tmp:
         for n in parse_sizes(args.sizes):
-            # made in a fresh process: this one stays small, so its forked helper's
-            # size (which ru_maxrss counts) does not hide the command's own peak
-            with multiprocessing.get_context("spawn").Pool(1) as pool:
-                path = pool.apply(make_mesh, (n, Path(tmp), True))
+            path = make_mesh_apart(n, Path(tmp))  # this process stays small: see peak_of
             nv = int(path.stem.split("_")[1])
             for c in args.commands.split(","):
                 out = Path(tmp) / f"out_{nv}_{c}"

@@ -44,6 +44,15 @@ def make_mesh(target: int, folder: Path, exact: bool = False) -> Path:
     return path
 
 
+def make_mesh_apart(target: int, folder: Path) -> Path:
+    """:func:`make_mesh` with ``exact``, in a fresh process: the caller stays small
+    (a forked child's ``ru_maxrss`` counts its parent's pages too)."""
+    import multiprocessing
+
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        return pool.apply(make_mesh, (target, folder, True))
+
+
 def parse_sizes(text: str) -> list[int]:
     """"50k,200k,1M" -> [50000, 200000, 1000000]."""
     return [int(float(t.lower().replace("k", "e3").replace("m", "e6"))) for t in text.split(",")]

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing
 import subprocess
 import sys
 import tempfile
@@ -94,7 +93,7 @@ def main() -> None:
     if args.one:
         print(json.dumps(one(*args.one)))
         return
-    from bench_sections import make_mesh, parse_sizes
+    from bench_sections import make_mesh_apart, parse_sizes
 
     cols = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -102,8 +101,7 @@ def main() -> None:
             if n <= 20_000:
                 path = SAMPLE
             else:
-                with multiprocessing.get_context("spawn").Pool(1) as pool:
-                    path = pool.apply(make_mesh, (n, Path(tmp), True))
+                path = make_mesh_apart(n, Path(tmp))
             p = subprocess.run([sys.executable, __file__, "--one", str(path), str(Path(tmp) / f"out_{n}")],
                                capture_output=True, text=True, check=True)
             cols.append(json.loads(p.stdout.strip().splitlines()[-1]))

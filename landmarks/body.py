@@ -28,6 +28,11 @@ from surfacing.cleaning import compact
 REGIONS_KEPT = 4
 
 
+def _region_key(z_lo: float, z_hi: float, centre, radius: float | None) -> tuple:
+    """The cache key of a :meth:`Body.region`."""
+    return (round(z_lo, 1), round(z_hi, 1), None if centre is None else tuple(np.round(centre[:2], 1)), radius)
+
+
 class Body:
     """Sections of one canonical scan, computed once and shared by all finders.
 
@@ -74,7 +79,7 @@ class Body:
     def region(self, z_lo: float, z_hi: float, centre=None, radius: float | None = None) -> Scan:
         """The part of the scan between two heights, optionally within ``radius``
         of a vertical axis through ``centre`` (faster plane sections)."""
-        key = (round(z_lo, 1), round(z_hi, 1), None if centre is None else tuple(np.round(centre[:2], 1)), radius)
+        key = _region_key(z_lo, z_hi, centre, radius)
         if key in self._regions:
             self._regions.move_to_end(key)
         else:
@@ -94,7 +99,11 @@ class Body:
         """Section by an arbitrary plane, of the scan between two heights (and
         within ``radius`` of ``centre``); the loop around the plane's origin is
         labelled "torso"."""
-        return plane_section(self.region(z_lo, z_hi, centre, radius), plane, self.section_params)
+        reused = _region_key(z_lo, z_hi, centre, radius) in self._regions
+        region = self.region(z_lo, z_hi, centre, radius)
+        # a region cut again is cut by the faces near the plane only (building that costs ~two cuts)
+        cells = region.face_cells if reused and region.faces is not None else None
+        return plane_section(region, plane, self.section_params, cells)
 
     def curve(self, plane: Plane, z_lo: float, z_hi: float, centre=None,
               radius: float | None = None) -> SectionCurve | None:

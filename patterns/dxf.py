@@ -19,6 +19,7 @@ from surfacing import source_date
 from .bodice import Block
 from .layout import laid_out, piece_lines
 
+
 def _save(doc, path: str | os.PathLike) -> None:
     """Save ``doc``; with ``SOURCE_DATE_EPOCH`` set, byte for byte the same
     each time: its creation and update dates that time, its GUIDs fixed."""

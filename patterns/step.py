@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
-from surfacing import stable_step_ids, stamp_time
+from surfacing import stable_step_ids, step_timestamp
 
 from .bodice import Block
 from .layout import laid_out
@@ -39,6 +39,6 @@ def write_block_step(block: Block, path: str | os.PathLike) -> None:
     from build123d import Compound, export_step
 
     comp = Compound(children=piece_faces(block), label=block.subject or "bodice block")
-    if not export_step(comp, str(path), timestamp=stamp_time().strftime("%Y-%m-%dT%H:%M:%S")):
+    if not export_step(comp, str(path), timestamp=step_timestamp()):
         raise OSError(f"could not write STEP file {path}")
     stable_step_ids(path)

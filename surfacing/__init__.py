@@ -9,7 +9,7 @@ Rhino, and CAD documents written as STEP, IGES or .3dm (:mod:`.exchange`).
 from .cleaning import CleaningParams, CleaningReport
 from .curves import ClosedCurve, OpenCurve
 from .holes import count_holes, fill_small_holes
-from .stamp import source_date, stamp_time
+from .stamp import source_date, stamp_time, step_timestamp
 from .exchange.writers import stable_step_ids
 from .errors import (
     CorruptScanError,
@@ -61,7 +61,8 @@ from .slicing import Chains, slab_points, slice_mesh
 __all__ = [
     "Chains", "CleaningParams", "CleaningReport", "ClosedCurve", "CorruptScanError",
     "EmptyScanError", "FitParams", "Frame", "FrameParams", "Loop", "MESH_FORMATS",
-    "NotAPersonError", "SparseScanError", "source_date", "stable_step_ids", "stamp_time", "count_holes", "fill_small_holes", "OpenCurve", "POINT_FORMATS", "ParameterError", "Plane", "RawScan",
+    "NotAPersonError", "SparseScanError", "source_date", "stable_step_ids", "stamp_time", "step_timestamp",
+    "count_holes", "fill_small_holes", "OpenCurve", "POINT_FORMATS", "ParameterError", "Plane", "RawScan",
     "Scan", "ScanError", "ScanNotFoundError", "ScanParams", "Section", "SectionCurve",
     "SectionParams", "UNIT_SCALE", "UnknownFormatError", "body_sections", "close_chains",
     "detect_frame", "estimate_noise", "horizontal_sections", "load_scan", "plane_section",

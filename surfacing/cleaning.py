@@ -273,12 +273,11 @@ def edge_defects(faces: np.ndarray) -> tuple[int, int]:
     Returns:
         (open edges, non-manifold edges).
     """
-    from .holes import edge_keys
+    from .holes import edge_keys, run_lengths
 
     key = edge_keys(faces)
     key.sort()
-    start = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
-    run = np.diff(np.append(start, len(key)))  # faces on each undirected edge
+    run = run_lengths(key)  # faces on each undirected edge
     return int(np.sum(run == 1)), int(np.sum(run > 2))
 
 

@@ -25,6 +25,12 @@ def edge_keys(faces: np.ndarray) -> np.ndarray:
     return key.ravel()
 
 
+def run_lengths(sorted_keys: np.ndarray) -> np.ndarray:
+    """(u,) int: the length of each run of equal values in a sorted array."""
+    start = np.flatnonzero(np.concatenate(([True], sorted_keys[1:] != sorted_keys[:-1])))
+    return np.diff(np.append(start, len(sorted_keys)))
+
+
 def edge_runs(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Every directed edge of ``faces`` with how many faces share its undirected edge.
 
@@ -42,11 +48,8 @@ def edge_runs(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     b = faces[:, [1, 2, 0]].ravel()
     key = edge_keys(faces)
     order = np.argsort(key, kind="stable")
-    ks = key[order]
+    run = run_lengths(key[order])
     del key
-    start = np.flatnonzero(np.concatenate(([True], ks[1:] != ks[:-1])))
-    del ks
-    run = np.diff(np.append(start, len(order)))
     count = np.empty(len(order), dtype=np.int64)
     count[order] = np.repeat(run, run)
     return a, b, count

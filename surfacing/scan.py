@@ -89,14 +89,6 @@ class Scan:
 
         return FaceCells.build(self.vertices, self.faces)
 
-    def plane_cells(self):
-        """:attr:`face_cells` from the second single-plane section of this scan on,
-        None before (building them costs about two sections; a region cut once is
-        faster without)."""
-        n = self.__dict__.get("_plane_cuts", 0) + 1
-        self.__dict__["_plane_cuts"] = n  # a count, not part of the scan's value
-        return self.face_cells if n >= 2 else None
-
     @cached_property
     def stature(self) -> float:
         """Height of the highest point above the floor, mm."""
@@ -260,7 +252,7 @@ def prepare_scan(
             ccross = face_cross(canon, f)
             notes.append(f"{n_holes} small holes closed (rims of at most {params.cleaning.hole_fill_max_mm:g} mm)")
             defects = edge_defects(f)
-        n_left, n_rim = count_holes(f)
+        n_left, n_rim = count_holes(f) if defects[0] else (0, 0)
         if n_left > params.cleaning.max_open_holes:
             warnings.append(f"the mesh has {n_left} holes left open ({n_rim} open edges): sections across "
                             "them are bridged, and landmarks near them may be off")

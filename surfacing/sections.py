@@ -326,11 +326,12 @@ def horizontal_sections(scan: Scan, z_from: float, z_to: float,
     return [Section(pl, tuple(lps)) for (pl, _), lps in zip(fam, labelled)]
 
 
-def plane_section(scan: Scan, plane: Plane, params: SectionParams = SectionParams()) -> Section:
+def plane_section(scan: Scan, plane: Plane, params: SectionParams = SectionParams(),
+                  cells: FaceCells | None = None) -> Section:
     """Section by one arbitrary plane; the loop around the plane's origin (or
-    nearest to it) is labelled "torso"."""
+    nearest to it) is labelled "torso" (``cells``: the scan's
+    :attr:`Scan.face_cells`, for a scan cut many times; see :func:`slice_mesh`)."""
     n = np.asarray(plane.normal)
-    cells = None if scan.faces is None else scan.plane_cells()
     (pl0, loops), = _plane_family_loops(scan, n, np.array([plane.offset]), np.asarray(plane.xdir), params, cells)
     # express in the given plane's own origin
     shift = plane.to_local(pl0.to_world(np.zeros((1, 2))))[0]

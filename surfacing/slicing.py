@@ -46,6 +46,11 @@ class Chains:
         return out
 
 
+#: Grid cell of :class:`FaceCells` (mesh units, mm on a canonical scan): a plane
+#: through a region passes through a band of cells about this thick either side.
+FACE_CELL_MM = 40.0
+
+
 @dataclass(frozen=True, eq=False)
 class FaceCells:
     """The faces of a mesh grouped by the grid cell of their first corner, each
@@ -66,7 +71,7 @@ class FaceCells:
     radii: np.ndarray
 
     @classmethod
-    def build(cls, vertices: np.ndarray, faces: np.ndarray, cell: float = 40.0) -> "FaceCells":
+    def build(cls, vertices: np.ndarray, faces: np.ndarray, cell: float = FACE_CELL_MM) -> "FaceCells":
         """Group ``faces`` (F, 3) of ``vertices`` (V, 3) by a grid of ``cell``."""
         first = vertices[faces[:, 0]]
         g = np.floor((first - first.min(axis=0)) / cell).astype(np.int64)
@@ -222,9 +227,9 @@ def slice_mesh(
             g0, acc = k, 0
         if c is not None:
             acc += c
+    shift = np.cumsum([0] + [len(p.points) for p in parts])
     return Chains(np.vstack([p.points for p in parts]),
-                  np.concatenate([[0]] + [p.starts[1:] + sum(len(q.points) for q in parts[:i])
-                                          for i, p in enumerate(parts)]).astype(np.int64),
+                  np.concatenate([[0]] + [p.starts[1:] + s for p, s in zip(parts, shift)]).astype(np.int64),
                   np.concatenate([p.plane for p in parts]), np.concatenate([p.closed for p in parts]))
 
 

@@ -34,3 +34,8 @@ def source_date() -> datetime | None:
 def stamp_time() -> datetime:
     """The time to write into files: :func:`source_date`, else now (UTC)."""
     return source_date() or datetime.now(timezone.utc)
+
+
+def step_timestamp() -> str:
+    """:func:`stamp_time` as a STEP header's time stamp (ISO 8601, whole seconds)."""
+    return stamp_time().strftime("%Y-%m-%dT%H:%M:%S")

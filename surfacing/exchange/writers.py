@@ -15,7 +15,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ParameterError
-from ..stamp import stamp_time
+from ..stamp import stamp_time, step_timestamp
 from .document import CadDocument
 from .occ import to_occ_edge, to_occ_face
 from .rhino import to_rhino_curve, to_rhino_surface
@@ -88,9 +88,8 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
     from OCP.APIHeaderSection import APIHeaderSection_MakeHeader
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.STEPCAFControl import STEPCAFControl_Writer
-    from OCP.TCollection import TCollection_HAsciiString
     from OCP.STEPControl import STEPControl_AsIs
-    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TCollection import TCollection_ExtendedString, TCollection_HAsciiString
     from OCP.TDataStd import TDataStd_Name
     from OCP.TDocStd import TDocStd_Document
     from OCP.TopLoc import TopLoc_Location
@@ -122,7 +121,7 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
     if not w.Transfer(ocaf, STEPControl_AsIs):
         raise OSError(f"could not write STEP file {path}")
     header = APIHeaderSection_MakeHeader(w.Writer().Model())
-    header.SetTimeStamp(TCollection_HAsciiString(stamp_time().strftime("%Y-%m-%dT%H:%M:%S")))
+    header.SetTimeStamp(TCollection_HAsciiString(step_timestamp()))
     if w.Write(str(path)) != IFSelect_RetDone:
         raise OSError(f"could not write STEP file {path}")
     stable_step_ids(path)
