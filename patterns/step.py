@@ -1,44 +1,57 @@
 """STEP export: each piece a planar face bounded by its exact outline (straight
-edges and cubic Bézier edges), named after the piece.  build123d (OpenCascade)
-is imported only here."""
+edges and cubic Bézier edges), named after the piece.  OpenCascade (OCP) is
+imported only here, when the file is written."""
 
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
 
-from surfacing import stable_step_ids, step_timestamp
+from surfacing import write_step_shapes
 
 from .bodice import Block
 from .layout import laid_out
 
-if TYPE_CHECKING:
-    from build123d import Face
+
+def _face(part) -> object:
+    """The OpenCascade planar face (z = 0) bounded by a laid-out piece's outline."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire
+    from OCP.Geom import Geom_BezierCurve
+    from OCP.gp import gp_Pnt
+    from OCP.ShapeFix import ShapeFix_Face
+    from OCP.TColgp import TColgp_Array1OfPnt
+    from OCP.TopoDS import TopoDS
+
+    wire = BRepBuilderAPI_MakeWire()
+    for s in part.outline.segments:
+        if s.length < 1e-6:
+            continue
+        pts = [gp_Pnt(float(c[0]), float(c[1]), 0.0) for c in s.ctrl]
+        if s.is_line:
+            edge = BRepBuilderAPI_MakeEdge(pts[0], pts[-1]).Edge()
+        else:
+            poles = TColgp_Array1OfPnt(1, len(pts))
+            for i, p in enumerate(pts, start=1):
+                poles.SetValue(i, p)
+            edge = BRepBuilderAPI_MakeEdge(Geom_BezierCurve(poles)).Edge()
+        wire.Add(edge)
+    if not wire.IsDone():
+        raise ValueError(f"the outline of piece {part.name!r} is not one connected wire")
+    make = BRepBuilderAPI_MakeFace(wire.Wire(), True)  # only a plane
+    if not make.IsDone():
+        raise ValueError(f"no planar face bounded by the outline of piece {part.name!r}")
+    fix = ShapeFix_Face(make.Face())
+    fix.FixOrientation()
+    fix.Perform()
+    return TopoDS.Face_s(fix.Result())
 
 
-def piece_faces(block: Block) -> list[Face]:
-    """build123d faces of the laid-out pieces (z = 0), labelled with their names."""
-    from build123d import Edge, Face, Wire
-
-    faces = []
-    for part in laid_out(block):
-        edges = []
-        for s in part.outline.segments:
-            pts = [(float(c[0]), float(c[1]), 0.0) for c in s.ctrl]
-            if s.length < 1e-6:
-                continue
-            edges.append(Edge.make_line(*pts) if s.is_line else Edge.make_bezier(*pts))
-        face = Face(Wire(edges))
-        face.label = part.name
-        faces.append(face)
-    return faces
+def piece_faces(block: Block) -> list[tuple[str, object]]:
+    """(piece name, OpenCascade ``TopoDS_Face``) of each laid-out piece (z = 0)."""
+    return [(part.name, _face(part)) for part in laid_out(block)]
 
 
 def write_block_step(block: Block, path: str | os.PathLike) -> None:
-    """Write the pieces as one STEP file (millimetres)."""
-    from build123d import Compound, export_step
-
-    comp = Compound(children=piece_faces(block), label=block.subject or "bodice block")
-    if not export_step(comp, str(path), timestamp=step_timestamp()):
-        raise OSError(f"could not write STEP file {path}")
-    stable_step_ids(path)
+    """Write the pieces as one STEP file (millimetres): an assembly named after
+    the subject, of planar faces named after the pieces."""
+    name = block.subject or "bodice block"
+    write_step_shapes(path, name, [(None, piece_faces(block))], file_name=name)

@@ -10,7 +10,7 @@ from .cleaning import CleaningParams, CleaningReport
 from .curves import ClosedCurve, OpenCurve
 from .holes import count_holes, fill_small_holes
 from .stamp import source_date, stamp_time, step_timestamp
-from .exchange.writers import stable_step_ids
+from .exchange.writers import stable_step_ids, write_step_shapes
 from .errors import (
     CorruptScanError,
     ScanblockError,
@@ -62,6 +62,7 @@ __all__ = [
     "Chains", "CleaningParams", "CleaningReport", "ClosedCurve", "CorruptScanError",
     "EmptyScanError", "FitParams", "Frame", "FrameParams", "Loop", "MESH_FORMATS",
     "NotAPersonError", "SparseScanError", "source_date", "stable_step_ids", "stamp_time", "step_timestamp",
+    "write_step_shapes",
     "count_holes", "fill_small_holes", "OpenCurve", "POINT_FORMATS", "ParameterError", "Plane", "RawScan",
     "Scan", "ScanError", "ScanNotFoundError", "ScanParams", "Section", "SectionCurve",
     "SectionParams", "UNIT_SCALE", "UnknownFormatError", "body_sections", "close_chains",

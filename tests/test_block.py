@@ -6,6 +6,7 @@ The block is drafted from the measurement dicts in tests/data (made by
 tests/data/make_measurements.py); only the last test runs a scan end to end."""
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -275,6 +276,22 @@ def test_step_faces_read_back_with_the_same_areas(blocks, tmp_path):
         exp.Next()
     assert sorted(areas) == pytest.approx(sorted(p.area for p in b.parts), rel=1e-4)
     assert b"back" in f.read_bytes() and b"front" in f.read_bytes()
+
+
+def test_step_names_the_occurrences_and_needs_no_build123d(tmp_path):
+    # the block's STEP is written with OpenCascade alone: build123d (~2 s to import) stays out
+    f = tmp_path / "block.step"
+    code = ("import json, sys; from patterns import draft_block, write_block_step; "
+            f"v = json.loads(open({str(DATA_DIR / 'measurements_female_average.json')!r}).read())['measurements']; "
+            f"write_block_step(draft_block(v, subject='female_average'), {str(f)!r}); "
+            "print(sorted(m for m in ('build123d', 'cadquery', 'OCP') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "['OCP']"
+    text = f.read_text(encoding="latin-1")
+    occurrences = re.findall(r"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('(\d+)','([^']*)'", text)
+    assert occurrences == [("1", "back"), ("2", "front")]
+    assert "FILE_NAME('female_average'" in text and "'scanblock'" in text
 
 
 def test_svg_is_one_to_one_with_a_test_square(blocks):

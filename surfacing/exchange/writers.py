@@ -21,25 +21,15 @@ from .occ import to_occ_edge, to_occ_face
 from .rhino import to_rhino_curve, to_rhino_surface
 
 
-def _shapes(doc: CadDocument):
-    """build123d shapes with labels: vertices, edges, faces."""
-    from build123d import Edge, Face, Vertex
+def _shapes(doc: CadDocument) -> tuple[list, list, list]:
+    """OpenCascade shapes with their names, (name, TopoDS shape) each:
+    vertices, edges, faces."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeVertex
+    from OCP.gp import gp_Pnt
 
-    verts = []
-    for p in doc.points:
-        v = Vertex(*map(float, p.xyz))
-        v.label = p.name
-        verts.append(v)
-    edges = []
-    for c in doc.curves:
-        e = Edge(to_occ_edge(c.curve, c.placement))
-        e.label = c.name
-        edges.append(e)
-    faces = []
-    for s in doc.surfaces:
-        f = Face(to_occ_face(s.surface))
-        f.label = s.name
-        faces.append(f)
+    verts = [(p.name, BRepBuilderAPI_MakeVertex(gp_Pnt(*map(float, p.xyz))).Vertex()) for p in doc.points]
+    edges = [(c.name, to_occ_edge(c.curve, c.placement)) for c in doc.curves]
+    faces = [(s.name, to_occ_face(s.surface)) for s in doc.surfaces]
     return verts, edges, faces
 
 
@@ -85,6 +75,24 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
         doc: what to write.
         path: the file to write.
     """
+    verts, edges, faces = _shapes(doc)
+    write_step_shapes(path, doc.name, [("curves", edges), ("surfaces", faces)], free=verts)
+
+
+def write_step_shapes(path: str | os.PathLike, name: str, groups: list[tuple[str | None, list]],
+                      free: list = (), file_name: str | None = None) -> None:
+    """Named OpenCascade shapes as one STEP (AP214) assembly, millimetres.
+
+    Args:
+        path: the file to write.
+        name: the top assembly's name.
+        groups: (group name, [(name, TopoDS shape), ...]) each: a named
+            sub-assembly of the named shapes; a group named None puts its
+            shapes under the top assembly itself.  Empty groups are left out.
+        free: (name, TopoDS shape) each, kept as free shapes beside the
+            assembly (STEP keeps vertices only so).
+        file_name: the header's FILE_NAME (OpenCascade's default without).
+    """
     from OCP.APIHeaderSection import APIHeaderSection_MakeHeader
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.STEPCAFControl import STEPCAFControl_Writer
@@ -96,7 +104,6 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
     from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
     _quiet_occt()
-    verts, edges, faces = _shapes(doc)
     ocaf = TDocStd_Document(TCollection_ExtendedString("XmlOcaf"))
     tool = XCAFDoc_DocumentTool.ShapeTool_s(ocaf.Main())
 
@@ -104,17 +111,17 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
         TDataStd_Name.Set_s(label, TCollection_ExtendedString(text))
         return label
 
-    for v in verts:  # vertices are kept only as free shapes, not as assembly components
-        named(tool.AddShape(v.wrapped, False), v.label)
-    top = named(tool.NewShape(), doc.name)
-    for group, shapes in (("curves", edges), ("surfaces", faces)):
+    for label, shape in free:
+        named(tool.AddShape(shape, False), label)
+    top = named(tool.NewShape(), name)
+    for group, shapes in groups:
         if not shapes:
             continue
-        g = named(tool.NewShape(), group)
-        for sh in shapes:
-            part = named(tool.AddShape(sh.wrapped, False), sh.label)
-            tool.AddComponent(g, part, TopLoc_Location())
-        tool.AddComponent(top, g, TopLoc_Location())
+        g = top if group is None else named(tool.NewShape(), group)
+        for label, shape in shapes:  # each occurrence named as its shape is
+            named(tool.AddComponent(g, named(tool.AddShape(shape, False), label), TopLoc_Location()), label)
+        if group is not None:
+            named(tool.AddComponent(top, g, TopLoc_Location()), group)
     tool.UpdateAssemblies()
     w = STEPCAFControl_Writer()
     w.SetNameMode(True)
@@ -122,6 +129,9 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
         raise OSError(f"could not write STEP file {path}")
     header = APIHeaderSection_MakeHeader(w.Writer().Model())
     header.SetTimeStamp(TCollection_HAsciiString(step_timestamp()))
+    header.SetOriginatingSystem(TCollection_HAsciiString("scanblock"))
+    if file_name is not None:
+        header.SetName(TCollection_HAsciiString(file_name))
     if w.Write(str(path)) != IFSelect_RetDone:
         raise OSError(f"could not write STEP file {path}")
     stable_step_ids(path)
@@ -140,8 +150,8 @@ def write_iges(doc: CadDocument, path: str | os.PathLike) -> None:
     IGESControl_Controller.Init_s()
     verts, edges, faces = _shapes(doc)
     w = IGESControl_Writer("MM", 1)  # BRep mode
-    for s in (*verts, *edges, *faces):
-        w.AddShape(s.wrapped)
+    for _, shape in (*verts, *edges, *faces):
+        w.AddShape(shape)
     w.ComputeModel()
     g = w.Model().GlobalSection()
     date = IGESData_GlobalSection.NewDateString_s(*stamp_time().timetuple()[:6])  # 15HYYYYMMDD.HHNNSS
