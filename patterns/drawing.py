@@ -26,6 +26,15 @@ A4_MM = (210.0, 297.0)
 PDF_RC = {"pdf.fonttype": 42}
 
 
+def _text_options() -> dict:
+    """Text without ligatures ("fi" stays two letters: the PDF's text reads and
+    searches as written, and embeds one font subset, not a second for the
+    ligature glyphs); matplotlib before 3.11 sets no ligatures anyway."""
+    from matplotlib.text import Text
+
+    return {"fontfeatures": ["-liga"]} if hasattr(Text, "set_fontfeatures") else {}
+
+
 @contextmanager
 def _pdf_settings() -> Iterator[None]:
     """:data:`PDF_RC` in force for the PDF written inside (not globally)."""
@@ -104,11 +113,11 @@ def _draw(ax: Axes, parts: list[Part], sa: float, square_at: tuple[float, float]
                 ax.plot(pl[:, 0], pl[:, 1], color=colour, lw=0.5)
         a = part.label_anchor
         for i, t in enumerate(part.label):
-            ax.text(a[0], a[1] - 6 * i, t, fontsize=7, va="top")
+            ax.text(a[0], a[1] - 6 * i, t, fontsize=7, va="top", **_text_options())
     sx, sy = square_at
     s = TEST_SQUARE_MM
     ax.plot([sx, sx + s, sx + s, sx, sx], [sy, sy, sy + s, sy + s, sy], color="k", lw=0.6)
-    ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top")
+    ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top", **_text_options())
 
 
 def _figure(w_mm: float, h_mm: float, mm_per_inch: float = 25.4) -> tuple[Figure, Axes]:
@@ -164,6 +173,6 @@ def write_pdf_tiled(block: Block, path: str | os.PathLike, seam_allowance_mm: fl
             _draw(ax, parts, seam_allowance_mm, (fx0 + MARGIN_MM, fy0 + MARGIN_MM))
             ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], color="0.6", lw=0.3)
             ax.text(x0 + 2, y1 - 2, f"row {k // ncols + 1}, column {k % ncols + 1} of {len(wins)} pages",
-                    fontsize=6, va="top", color="0.4")
+                    fontsize=6, va="top", color="0.4", **_text_options())
             pdf.savefig(fig)
     return len(wins)

@@ -331,6 +331,25 @@ def test_pdf_pages_are_one_to_one_and_a4(blocks, tmp_path):
     assert matplotlib.rcParams["pdf.fonttype"] == fonttype  # set while writing, not globally
 
 
+def test_pdf_embeds_one_font_subset(blocks, tmp_path):
+    # "fi" in the piece text is no ligature: one subset of the font per file, not a second
+    # for the ligature glyph (each subset costs ~0.2 s of font work)
+    from matplotlib.text import Text
+    from pypdf import PdfReader
+
+    if not hasattr(Text, "set_fontfeatures"):
+        pytest.skip("matplotlib before 3.11 sets no ligatures")
+    write_pdf(blocks["female_average"], tmp_path / "b.pdf")
+    write_pdf_tiled(blocks["female_average"], tmp_path / "a4.pdf")
+    for f in ("b.pdf", "a4.pdf"):
+        fonts = set()
+        for page in PdfReader(tmp_path / f).pages:
+            fonts |= {str(v.get_object()["/BaseFont"]) for v in page["/Resources"]["/Font"].values()}
+        assert len(fonts) == 1, (f, fonts)
+    text = PdfReader(tmp_path / "b.pdf").pages[0].extract_text()
+    assert "close-fitting" in text and "10 cm test square" in text
+
+
 def test_cli_block_from_measurements_and_run(tmp_path, average_path):
     run = subprocess.run([sys.executable, "-m", "scanblock.cli", "run", str(average_path), "--out", str(tmp_path / "r"),
                           "--no-picture"], capture_output=True, text=True)
