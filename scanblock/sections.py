@@ -94,16 +94,19 @@ def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
 
     v = result.scan.vertices
     sub = v[:: max(1, len(v) // 30000)]
     fig, axes = plt.subplots(1, 3, figsize=(15, 9), gridspec_kw={"width_ratios": [1, 1, 1]})
     views = [(0, 2, "front (x, z)"), (1, 2, "side (y, z)")]
+    u = np.linspace(0, 1, 200)
+    drawn = result.curves[::every]
+    pts = [c.points3d(u) for c in drawn]
+    colours = ["tab:red" if c.bridged else "tab:blue" for c in drawn]
     for ax, (i, j, title) in zip(axes[:2], views):
         ax.scatter(sub[:, i], sub[:, j], s=0.2, c="0.8", rasterized=True)
-        for c in result.curves[::every]:
-            p = c.points3d(np.linspace(0, 1, 200))
-            ax.plot(p[:, i], p[:, j], lw=0.6, color="tab:red" if c.bridged else "tab:blue")
+        ax.add_collection(LineCollection([p[:, [i, j]] for p in pts], colors=colours, linewidths=0.6))
         ax.set_aspect("equal")
         ax.set_title(title)
         ax.set_xlabel("mm")

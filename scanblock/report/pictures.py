@@ -17,6 +17,9 @@ BLOCK_MM_PER_INCH = 80.0
 #: Most scan points drawn in one view (a denser scan is thinned: its points would
 #: overlap on screen and only cost drawing time and memory).
 MAX_PICTURE_POINTS = 60_000
+#: Margins of the multi-view pictures, fractions of the figure (fixed: the views'
+#: axes are off, so matplotlib's tight layout would only cost its text measuring).
+PICTURE_MARGINS = {"left": 0.01, "right": 0.99, "bottom": 0.01, "top": 0.95, "wspace": 0.03}
 CURVE_COLOURS = {"neck_line": "tab:red", "neck_min_girth": "tab:pink", "armscye_left": "tab:green",
                  "armscye_right": "tab:green", "waistline": "tab:blue"}
 
@@ -57,11 +60,12 @@ def draw_view(ax, result, view: str, window=None, sections_every: int = 10, labe
                vmin=float(whole.min()), vmax=float(whole.max()))
     body = result.body
     if body is not None:
-        for i in range(0, len(body.heights), sections_every):
-            c = body.torso(i)
-            if c is not None:
-                pts = c.points3d(np.linspace(0, 1, 200))
-                ax.plot(*_project(pts, view).T, color="tab:orange", lw=0.3, alpha=0.6)
+        from matplotlib.collections import LineCollection
+
+        u = np.linspace(0, 1, 200)
+        lines = [_project(c.points3d(u), view) for c in (body.torso(i) for i in range(0, len(body.heights),
+                                                                                     sections_every)) if c is not None]
+        ax.add_collection(LineCollection(lines, colors="tab:orange", linewidths=0.3, alpha=0.6))
     for name, c in result.curves.items():
         pts = c.points3d(np.linspace(0, 1, 300))
         ax.plot(*_project(pts, view).T, color=CURVE_COLOURS.get(name, "k"), lw=1.0)
@@ -103,7 +107,7 @@ def write_pictures(result, block, out: Path) -> list[Path]:
     fig = Figure(figsize=(15, 9), dpi=110)
     for i, view in enumerate(VIEWS):
         draw_view(fig.add_subplot(1, 3, i + 1), result, view)
-    fig.tight_layout()
+    fig.subplots_adjust(**PICTURE_MARGINS)
     atomic_write(out / "views.png", lambda f: fig.savefig(f, format="png"))
     files.append(out / "views.png")
     fig = Figure(figsize=(15, 5.5), dpi=110)
@@ -115,7 +119,7 @@ def write_pictures(result, block, out: Path) -> list[Path]:
         ax = fig.add_subplot(1, 3, i + 1)
         draw_view(ax, result, view, _window(result, ids, view), sections_every=5, label_size=7)
         ax.set_title(f"{title} ({view})")
-    fig.tight_layout()
+    fig.subplots_adjust(**PICTURE_MARGINS)
     atomic_write(out / "closeups.png", lambda f: fig.savefig(f, format="png"))
     files.append(out / "closeups.png")
     if block is not None:
