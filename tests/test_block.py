@@ -294,6 +294,28 @@ def test_step_names_the_occurrences_and_needs_no_build123d(tmp_path):
     assert "FILE_NAME('female_average'" in text and "'scanblock'" in text
 
 
+def test_freecad_opens_the_step_as_named_pieces_of_the_same_areas(blocks, tmp_path):
+    from clients import run_freecad
+
+    from patterns import write_block_step as write_step
+
+    b = blocks["female_average"]
+    f = tmp_path / "block.step"
+    write_step(b, f)
+    out = run_freecad(f"""
+        s = Part.read({str(f)!r})
+        out["valid"] = s.isValid()
+        out["areas"] = sorted(face.Area for face in s.Faces)
+        out["z"] = s.BoundBox.ZLength
+        d = FreeCAD.newDocument()
+        Import.insert({str(f)!r}, d.Name)
+        out["labels"] = sorted(o.Label for o in d.Objects)
+        """, tmp_path)
+    assert out["valid"] and out["z"] < 1e-9
+    assert out["areas"] == pytest.approx(sorted(p.area for p in b.parts), rel=1e-4)
+    assert {"back", "front"} <= set(out["labels"])
+
+
 def test_svg_is_one_to_one_with_a_test_square(blocks):
     svg = to_svg(blocks["female_average"], 10.0)
     root = ET.fromstring(svg)

@@ -82,6 +82,31 @@ def test_step_names_points_curves_and_surfaces(average, tmp_path):
             assert GeomAPI_ProjectPointOnSurf(gp_Pnt(*map(float, q)), srf).LowerDistance() < 1e-6
 
 
+def test_freecad_opens_the_body_step_with_its_names(average, tmp_path):
+    from clients import run_freecad
+
+    r, surfs = average
+    doc = cad_document(r, surfs)
+    f = tmp_path / "body.step"
+    write_step(doc, f)
+    out = run_freecad(f"""
+        s = Part.read({str(f)!r})
+        out["valid"] = s.isValid()
+        out["faces"] = len(s.Faces)
+        out["vertices"] = [[v.X, v.Y, v.Z] for v in s.Vertexes]
+        d = FreeCAD.newDocument()
+        Import.insert({str(f)!r}, d.Name)
+        out["labels"] = sorted(o.Label for o in d.Objects)
+        """, tmp_path)
+    assert out["valid"] and out["faces"] == len(doc.surfaces)
+    names = set(out["labels"])
+    assert {s.name for s in doc.surfaces} <= names and {c.name for c in doc.curves} <= names
+    assert {p.name for p in doc.points} <= names
+    got = np.array(out["vertices"])
+    for p in doc.points:  # every landmark is a vertex of the file, where it was
+        assert np.min(np.linalg.norm(got - np.asarray(p.xyz), axis=1)) < 1e-6, p.name
+
+
 def test_iges_reads_back(average, tmp_path):
     from OCP.BRep import BRep_Tool
     from OCP.GeomAPI import GeomAPI_ProjectPointOnSurf
