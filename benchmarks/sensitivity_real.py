@@ -2,10 +2,10 @@
 
 Every numeric parameter of the landmark groups (stack, neck, armscye, waist,
 bust, back) is moved by ``--factor`` down and up from its default (a
-``(from, to)`` pair is widened and narrowed by that fraction of its width; a
-value of 0 moves by that fraction of its range, or of 10 mm), each choice is
-tried in turn, one parameter at a time; a variant outside its range is
-clipped to it, and one the range checks refuse is skipped.  Every variant
+``(from, to)`` range is widened and narrowed by that fraction of its width,
+any other tuple scaled; a value of 0 moves by that fraction of 10), each
+choice is tried in turn, one parameter at a time; a variant outside its range
+is clipped to it, and one the range checks refuse is listed as skipped.  Every variant
 runs on the same scans (``--every N``: every N-th of the sorted scans) with
 the default profile, against the reference (a Size Stream export or CAESAR
 ``.lnd`` files), and the table lists, per variant, the landmarks whose
@@ -56,13 +56,23 @@ def _bounds(group, name: str) -> tuple[float, float]:
     return (-np.inf if lo is None else float(lo)), (np.inf if hi is None else float(hi))
 
 
-def variants(factor: float, only: tuple[str, ...] = GROUPS) -> list[tuple[str, object]]:
-    """(group.name, value) of every variant, the defaults' order."""
+def variants(factor: float, only: tuple[str, ...] = GROUPS) -> tuple[list[tuple[str, object]], list[str]]:
+    """The variants of the parameters of the groups ``only``.
+
+    Args:
+        factor: relative move of each value.
+        only: parameter groups.
+
+    Returns:
+        ((group.name, value) of every variant, in the defaults' order;
+        "group.name = value" of each variant the range checks refused)
+    """
     from landmarks import LandmarkParams
     from surfacing import ParameterError
 
     p = LandmarkParams()
     out: list[tuple[str, object]] = []
+    skipped: list[str] = []
     for gname in only:
         g = getattr(p, gname)
         for f in fields(g):
@@ -75,11 +85,11 @@ def variants(factor: float, only: tuple[str, ...] = GROUPS) -> list[tuple[str, o
                 cands = [not v]
             elif isinstance(v, (int, float)):
                 lo, hi = _bounds(g, f.name)
-                step = factor * abs(v) if v else factor * ((hi - lo) if np.isfinite(hi - lo) else 10.0)
+                step = factor * abs(v) if v else factor * 10.0
                 for x in (v - step, v + step):
                     x = float(np.clip(x, lo, hi))
                     cands.append(int(round(x)) if isinstance(v, int) else x)
-            elif isinstance(v, tuple) and len(v) == 2:
+            elif isinstance(v, tuple) and len(v) == 2 and getattr(_spec(g, f.name), "ordered", False):
                 w = factor * 0.5 * (v[1] - v[0])
                 cands = [(v[0] - w, v[1] + w), (v[0] + w, v[1] - w)]
             elif isinstance(v, tuple):
@@ -90,12 +100,14 @@ def variants(factor: float, only: tuple[str, ...] = GROUPS) -> list[tuple[str, o
                 try:
                     p.with_overrides({key: c})
                 except ParameterError:
+                    skipped.append(f"{key} = {c}")
                     continue
                 out.append((key, c))
-    return out
+    return out, skipped
 
 
 def _init(ref_path: str, subjects: list[str]) -> None:
+    """Pool initialiser: the reference rows of the subjects, one BLAS thread."""
     global _REF
     from threadpoolctl import threadpool_limits
 
@@ -117,8 +129,8 @@ def process(args: tuple[str, str, list]) -> dict:
     try:
         scan = prepare_scan(path)
         ref = canonical_points(_REF, key, scan=scan)
-    except ScanblockError as exc:
-        rec["error"] = str(exc)
+    except Exception as exc:  # noqa: BLE001 -- a scan that fails is reported, not fatal
+        rec["error"] = f"{type(exc).__name__}: {exc}"
         return rec
     rec["reference"] = [float(ref[k][2]) if k in ref else np.nan for k in IDS]
     for i, var in enumerate([None, *vars_]):
@@ -135,10 +147,12 @@ def process(args: tuple[str, str, list]) -> dict:
 
 
 def scores(records: list[dict], i: int) -> dict[str, tuple[float, int, int]]:
-    """Per landmark: (height SD, gross failures, missing) of variant ``i``."""
+    """Per landmark: (height SD, gross failures, missing) of variant ``i``
+    against the reference; a landmark the reference lacks is not counted."""
     out = {}
     for j, lid in enumerate(IDS):
-        d = np.array([r["heights"][i][j] - r["reference"][j] for r in records if "reference" in r])
+        rows = [r for r in records if "reference" in r and np.isfinite(r["reference"][j])]
+        d = np.array([r["heights"][i][j] - r["reference"][j] for r in rows])
         ok = np.isfinite(d)
         med = np.median(d[ok]) if ok.any() else np.nan
         out[lid] = (float(np.std(d[ok], ddof=1)) if ok.sum() > 1 else np.nan,
@@ -147,6 +161,14 @@ def scores(records: list[dict], i: int) -> dict[str, tuple[float, int, int]]:
 
 
 def table(records: list[dict], vars_: list, sd_step: float) -> str:
+    """The Markdown tables: the defaults' scores, every variant's changes, the
+    variants better than the defaults.
+
+    Args:
+        records: :func:`process` of each scan.
+        vars_: the variants, in the records' order (after the defaults).
+        sd_step: the smallest height SD change listed, mm.
+    """
     base = scores(records, 0)
     lines = ["| parameter | value | landmarks that moved: SD default -> variant (gross, missing) | SD sum change |",
              "| --- | --- | --- | --- |"]
@@ -194,7 +216,7 @@ def main() -> None:
     scans = sorted(p for p in Path(a.scans).iterdir() if p.suffix.lower() in SCAN_FILES)[:: a.every]
     subjects = sorted({subject_id(p.name) for p in scans})
     ref = read_reference(a.reference, set(subjects))
-    vars_ = variants(a.factor, tuple(a.only.split(",")))
+    vars_, skipped = variants(a.factor, tuple(a.only.split(",")))
     jobs = [(str(p), ref.key_for(p.name), vars_) for p in scans if ref.key_for(p.name) is not None]
     print(f"{len(jobs)} scans x {len(vars_) + 1} parameter sets", file=sys.stderr)
     t0 = time.perf_counter()
@@ -204,15 +226,19 @@ def main() -> None:
             records.append(rec)
             print(f"\r{k}/{len(jobs)} scans, {time.perf_counter() - t0:.0f} s", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
-    refused = [r["key"] for r in records if "error" in r]
+    refused = sorted(r["key"] for r in records if "error" in r)
     text = "\n".join([
         f"<!-- made by: python benchmarks/sensitivity_real.py --scans DEV --reference REF --every {a.every} "
-        f"--factor {a.factor:g} --out FILE; aggregates only (data licence) -->", "",
+        f"--factor {a.factor:g} --sd-step {a.sd_step:g} --only {a.only} --out FILE; aggregates only "
+        f"(data licence) -->", "",
         "# Sensitivity of the landmarks on real scans to each parameter", "",
-        f"{len(records)} scans (every {a.every}th of {Path(a.scans).name}), {len(vars_)} variants, one parameter "
+        f"{len(records)} scans (1 in {a.every} of {Path(a.scans).name}, sorted), {len(vars_)} variants, "
+        f"one parameter "
         f"moved at a time by {a.factor:g} (pairs widened and narrowed), default profile `none`. Height SD against "
         f"the reference (mm), gross: a height more than {GROSS_MM:g} mm beyond the landmark's median offset. "
-        f"Refused: {', '.join(refused) or 'none'}. {time.perf_counter() - t0:.0f} s.", "",
+        f"Scans that failed: {', '.join(refused) or 'none'}. Variants the range checks refused: "
+        f"{'; '.join(skipped) or 'none'}. A scan refused with a variant counts its landmarks as missing. "
+        f"{time.perf_counter() - t0:.0f} s.", "",
         table([r for r in records if "error" not in r], vars_, a.sd_step)])
     Path(a.out).write_text(text)
     print(f"wrote {a.out}")

@@ -5,19 +5,35 @@ imported only here, when the file is written."""
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from surfacing import write_step_shapes
 
 from .bodice import Block
 from .layout import laid_out
+from .part import Part
+
+if TYPE_CHECKING:
+    from OCP.TopoDS import TopoDS_Face
 
 
-def _face(part) -> object:
-    """The OpenCascade planar face (z = 0) bounded by a laid-out piece's outline."""
+def _face(part: Part) -> TopoDS_Face:
+    """The planar face (z = 0) bounded by a laid-out piece's outline.
+
+    Args:
+        part: a piece of :func:`~patterns.layout.laid_out`.
+
+    Returns:
+        The OpenCascade face, oriented to +z.
+
+    Raises:
+        ValueError: the outline is not one closed planar wire.
+    """
+    from OCP.BRep import BRep_Tool
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire
     from OCP.Geom import Geom_BezierCurve
     from OCP.gp import gp_Pnt
-    from OCP.ShapeFix import ShapeFix_Face
+    from OCP.ShapeFix import ShapeFix_Face, ShapeFix_Shape
     from OCP.TColgp import TColgp_Array1OfPnt
     from OCP.TopoDS import TopoDS
 
@@ -36,7 +52,12 @@ def _face(part) -> object:
         wire.Add(edge)
     if not wire.IsDone():
         raise ValueError(f"the outline of piece {part.name!r} is not one connected wire")
-    make = BRepBuilderAPI_MakeFace(wire.Wire(), True)  # only a plane
+    fix_wire = ShapeFix_Shape(wire.Wire())  # closes gaps left by a skipped degenerate segment
+    fix_wire.Perform()
+    outline = TopoDS.Wire_s(fix_wire.Shape())
+    if not BRep_Tool.IsClosed_s(outline):
+        raise ValueError(f"the outline of piece {part.name!r} is not closed")
+    make = BRepBuilderAPI_MakeFace(outline, True)  # only a plane
     if not make.IsDone():
         raise ValueError(f"no planar face bounded by the outline of piece {part.name!r}")
     fix = ShapeFix_Face(make.Face())
@@ -45,8 +66,15 @@ def _face(part) -> object:
     return TopoDS.Face_s(fix.Result())
 
 
-def piece_faces(block: Block) -> list[tuple[str, object]]:
-    """(piece name, OpenCascade ``TopoDS_Face``) of each laid-out piece (z = 0)."""
+def piece_faces(block: Block) -> list[tuple[str, TopoDS_Face]]:
+    """The laid-out pieces as planar faces (z = 0).
+
+    Args:
+        block: the drafted block.
+
+    Returns:
+        (piece name, OpenCascade face) of each piece, in layout order.
+    """
     return [(part.name, _face(part)) for part in laid_out(block)]
 
 

@@ -305,15 +305,16 @@ def test_freecad_opens_the_step_as_named_pieces_of_the_same_areas(blocks, tmp_pa
     out = run_freecad(f"""
         s = Part.read({str(f)!r})
         out["valid"] = s.isValid()
-        out["areas"] = sorted(face.Area for face in s.Faces)
         out["z"] = s.BoundBox.ZLength
         d = FreeCAD.newDocument()
         Import.insert({str(f)!r}, d.Name)
-        out["labels"] = sorted(o.Label for o in d.Objects)
+        out["areas"] = {{o.Label: o.Shape.Area for o in d.Objects
+                        if hasattr(o, "Shape") and len(o.Shape.Faces) == 1}}
         """, tmp_path)
     assert out["valid"] and out["z"] < 1e-9
-    assert out["areas"] == pytest.approx(sorted(p.area for p in b.parts), rel=1e-4)
-    assert {"back", "front"} <= set(out["labels"])
+    assert set(out["areas"]) == {p.name for p in b.parts}  # each face named after its piece
+    for p in b.parts:
+        assert out["areas"][p.name] == pytest.approx(p.area, rel=1e-4), p.name
 
 
 def test_svg_is_one_to_one_with_a_test_square(blocks):

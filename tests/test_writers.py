@@ -93,18 +93,18 @@ def test_freecad_opens_the_body_step_with_its_names(average, tmp_path):
         s = Part.read({str(f)!r})
         out["valid"] = s.isValid()
         out["faces"] = len(s.Faces)
-        out["vertices"] = [[v.X, v.Y, v.Z] for v in s.Vertexes]
         d = FreeCAD.newDocument()
         Import.insert({str(f)!r}, d.Name)
         out["labels"] = sorted(o.Label for o in d.Objects)
+        out["points"] = {{o.Label: [o.Shape.Vertexes[0].X, o.Shape.Vertexes[0].Y, o.Shape.Vertexes[0].Z]
+                         for o in d.Objects if hasattr(o, "Shape") and len(o.Shape.Vertexes) == 1 and not o.Shape.Edges}}
         """, tmp_path)
     assert out["valid"] and out["faces"] == len(doc.surfaces)
     names = set(out["labels"])
     assert {s.name for s in doc.surfaces} <= names and {c.name for c in doc.curves} <= names
-    assert {p.name for p in doc.points} <= names
-    got = np.array(out["vertices"])
-    for p in doc.points:  # every landmark is a vertex of the file, where it was
-        assert np.min(np.linalg.norm(got - np.asarray(p.xyz), axis=1)) < 1e-6, p.name
+    assert set(out["points"]) == {p.name for p in doc.points}
+    for p in doc.points:  # each landmark named where it is
+        assert np.allclose(out["points"][p.name], p.xyz, atol=1e-6), p.name
 
 
 def test_iges_reads_back(average, tmp_path):

@@ -19,9 +19,9 @@ from .occ import (
     world_control_points,
 )
 from .rhino import to_rhino_curve, to_rhino_surface
-from .writers import WRITERS, write_3dm, write_cad, write_iges, write_step
+from .writers import WRITERS, stable_step_ids, write_3dm, write_cad, write_iges, write_step, write_step_shapes
 
 __all__ = ["CadCurve", "CadDocument", "CadMesh", "CadPoint", "CadSurface", "WRITERS", "to_build123d",
            "to_build123d_face", "to_cadquery", "to_geomdl", "to_occ_curve", "to_occ_edge", "to_occ_face",
            "to_occ_surface", "to_rhino_curve", "to_rhino_surface", "world_control_points", "write_3dm",
-           "write_cad", "write_iges", "write_step"]
+           "write_cad", "write_iges", "write_step", "write_step_shapes", "stable_step_ids"]

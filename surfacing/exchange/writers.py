@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -20,8 +21,14 @@ from .document import CadDocument
 from .occ import to_occ_edge, to_occ_face
 from .rhino import to_rhino_curve, to_rhino_surface
 
+if TYPE_CHECKING:
+    from OCP.TopoDS import TopoDS_Shape
 
-def _shapes(doc: CadDocument) -> tuple[list, list, list]:
+#: A shape with the name it is written under.
+NamedShape = tuple[str, "TopoDS_Shape"]
+
+
+def _shapes(doc: CadDocument) -> tuple[list[NamedShape], list[NamedShape], list[NamedShape]]:
     """OpenCascade shapes with their names, (name, TopoDS shape) each:
     vertices, edges, faces."""
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeVertex
@@ -79,8 +86,9 @@ def write_step(doc: CadDocument, path: str | os.PathLike) -> None:
     write_step_shapes(path, doc.name, [("curves", edges), ("surfaces", faces)], free=verts)
 
 
-def write_step_shapes(path: str | os.PathLike, name: str, groups: list[tuple[str | None, list]],
-                      free: list = (), file_name: str | None = None) -> None:
+def write_step_shapes(path: str | os.PathLike, name: str,
+                      groups: Sequence[tuple[str | None, Sequence[NamedShape]]],
+                      free: Sequence[NamedShape] = (), file_name: str | None = None) -> None:
     """Named OpenCascade shapes as one STEP (AP214) assembly, millimetres.
 
     Args:
