@@ -12,7 +12,8 @@ from .cleaning import (CleaningParams, CleaningReport, compact, edge_defects, po
                        remove_invalid, remove_stray)
 from .errors import EmptyScanError, SparseScanError
 from .holes import count_holes, fill_small_holes
-from .frame import Frame, FrameParams, apply_linear, check_person, detect_frame, face_cross, sole_tilt_deg
+from .frame import Frame, FrameParams, apply_linear, detect_frame, face_cross
+from .person import check_person, sole_tilt_deg
 from .loading import RawScan, load_scan
 from .params import Params, nested, param, span
 from .reconstruct import ReconstructParams, mesh_from_cloud

@@ -112,7 +112,7 @@ def test_a_pose_arms_are_no_reason_to_refuse(sample_scans):
     """Arms held out widen a person to about her stature at hand level, not
     over her height: the typical (median) width decides, and a cube is still refused."""
     from surfacing import NotAPersonError
-    from surfacing.frame import check_person
+    from surfacing.person import check_person
 
     v = sample_scans["female_average"].vertices.copy()
     z = v[:, 2]
