@@ -157,7 +157,8 @@ def test_an_upside_down_body_is_refused_not_measured(tmp_path, average_path):
 def test_a_tilted_body_warns_and_an_upright_one_does_not(tmp_path, average_path):
     """The average sample tilted 10 deg about x (forward) and about y (sideways):
     the sole plane says so; upright, no warning (its soles lie 0.6 deg off)."""
-    from surfacing.frame import FrameParams, sole_tilt_deg
+    from surfacing.frame import FrameParams
+    from surfacing.person import sole_tilt_deg
 
     m = trimesh.load(average_path, process=False)
     upright = prepare_scan(average_path)
