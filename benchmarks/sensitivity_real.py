@@ -32,13 +32,13 @@ from pathlib import Path
 
 import numpy as np
 
-GROUPS = ("stack", "neck", "armscye", "waist", "bust", "back")
-IDS = ("back_neck", "front_neck", "side_neck_left", "side_neck_right", "shoulder_left", "shoulder_right",
-       "axilla_left", "axilla_right", "bust_left", "bust_right", "back_waist", "front_waist",
-       "side_waist_left", "side_waist_right")
-GROSS_MM = 40.0
+import accuracy_real  # the reference loaded once per worker, the gross-failure distance
+from scanblock.reference import SIZESTREAM_IDS
 
-_REF = None
+GROUPS = ("stack", "neck", "armscye", "waist", "bust", "back")
+#: The landmarks compared: those Size Stream's export names, in its order.
+IDS = tuple(dict.fromkeys(SIZESTREAM_IDS.values()))
+GROSS_MM = accuracy_real.GROSS_MM
 
 
 def _spec(group, name: str):
@@ -106,17 +106,6 @@ def variants(factor: float, only: tuple[str, ...] = GROUPS) -> tuple[list[tuple[
     return out, skipped
 
 
-def _init(ref_path: str, subjects: list[str]) -> None:
-    """Pool initialiser: the reference rows of the subjects, one BLAS thread."""
-    global _REF
-    from threadpoolctl import threadpool_limits
-
-    from scanblock.reference import read_reference
-
-    _REF = read_reference(ref_path, set(subjects))
-    threadpool_limits(1)
-
-
 def process(args: tuple[str, str, list]) -> dict:
     """One scan: the reference heights and, per variant (None: the defaults), the
     landmark heights (NaN where missing); never raises."""
@@ -128,7 +117,7 @@ def process(args: tuple[str, str, list]) -> dict:
     rec: dict = {"key": key, "heights": {}}
     try:
         scan = prepare_scan(path)
-        ref = canonical_points(_REF, key, scan=scan)
+        ref = canonical_points(accuracy_real._REF, key, scan=scan)
     except Exception as exc:  # noqa: BLE001 -- a scan that fails is reported, not fatal
         rec["error"] = f"{type(exc).__name__}: {exc}"
         return rec
@@ -220,7 +209,7 @@ def main() -> None:
     jobs = [(str(p), ref.key_for(p.name), vars_) for p in scans if ref.key_for(p.name) is not None]
     print(f"{len(jobs)} scans x {len(vars_) + 1} parameter sets", file=sys.stderr)
     t0 = time.perf_counter()
-    with mp.get_context("spawn").Pool(a.workers, initializer=_init, initargs=(a.reference, subjects)) as pool:
+    with mp.get_context("spawn").Pool(a.workers, initializer=accuracy_real._init, initargs=(a.reference, subjects)) as pool:
         records = []
         for k, rec in enumerate(pool.imap_unordered(process, jobs), 1):
             records.append(rec)

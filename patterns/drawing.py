@@ -101,6 +101,7 @@ def to_svg(block: Block, seam_allowance_mm: float = 0.0) -> str:
 
 def _draw(ax: Axes, parts: list[Part], sa: float, square_at: tuple[float, float]) -> None:
     """Draw the pieces and the test square (its lower left corner at ``square_at``)."""
+    text = _text_options()
     for part in parts:
         q = part.polygon(0.3)
         ax.plot(*np.vstack([q, q[:1]]).T, color="k", lw=0.6)
@@ -113,11 +114,11 @@ def _draw(ax: Axes, parts: list[Part], sa: float, square_at: tuple[float, float]
                 ax.plot(pl[:, 0], pl[:, 1], color=colour, lw=0.5)
         a = part.label_anchor
         for i, t in enumerate(part.label):
-            ax.text(a[0], a[1] - 6 * i, t, fontsize=7, va="top", **_text_options())
+            ax.text(a[0], a[1] - 6 * i, t, fontsize=7, va="top", **text)
     sx, sy = square_at
     s = TEST_SQUARE_MM
     ax.plot([sx, sx + s, sx + s, sx, sx], [sy, sy, sy + s, sy + s, sy], color="k", lw=0.6)
-    ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top", **_text_options())
+    ax.text(sx + 3, sy + s - 3, "10 cm test square", fontsize=7, va="top", **text)
 
 
 def _figure(w_mm: float, h_mm: float, mm_per_inch: float = 25.4) -> tuple[Figure, Axes]:

@@ -16,6 +16,10 @@ from .part import Part
 if TYPE_CHECKING:
     from OCP.TopoDS import TopoDS_Face
 
+#: Outline segments shorter than this (mm) are left out of the STEP outline: an
+#: edge of no length is no edge to OpenCascade (the wire fix closes the gap).
+MIN_EDGE_MM = 1e-6
+
 
 def _face(part: Part) -> TopoDS_Face:
     """The planar face (z = 0) bounded by a laid-out piece's outline.
@@ -39,7 +43,7 @@ def _face(part: Part) -> TopoDS_Face:
 
     wire = BRepBuilderAPI_MakeWire()
     for s in part.outline.segments:
-        if s.length < 1e-6:
+        if s.length < MIN_EDGE_MM:
             continue
         pts = [gp_Pnt(float(c[0]), float(c[1]), 0.0) for c in s.ctrl]
         if s.is_line:

@@ -356,12 +356,10 @@ def test_pdf_pages_are_one_to_one_and_a4(blocks, tmp_path):
 
 def test_pdf_embeds_one_font_subset(blocks, tmp_path):
     # "fi" in the piece text is no ligature: one subset of the font per file, not a second
-    # for the ligature glyph (each subset costs ~0.2 s of font work)
-    from matplotlib.text import Text
+    # for the ligature glyph (each subset costs ~0.2 s of font work); matplotlib before
+    # 3.11 sets no ligatures, so this holds with any version
     from pypdf import PdfReader
 
-    if not hasattr(Text, "set_fontfeatures"):
-        pytest.skip("matplotlib before 3.11 sets no ligatures")
     write_pdf(blocks["female_average"], tmp_path / "b.pdf")
     write_pdf_tiled(blocks["female_average"], tmp_path / "a4.pdf")
     for f in ("b.pdf", "a4.pdf"):
