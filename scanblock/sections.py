@@ -88,17 +88,27 @@ def sections_csv(result: SectionsResult) -> str:
     return "\n".join(rows) + "\n"
 
 
+#: Margins of sections.png, fractions of the figure (fixed: a tight layout would
+#: cost more than the drawing).
+SECTIONS_MARGINS = {"left": 0.04, "right": 0.99, "bottom": 0.06, "top": 0.92, "wspace": 0.12}
+#: Most scan points drawn in each view of sections.png (every k-th, deterministic).
+SECTIONS_MAX_POINTS = 30_000
+
+
 def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 5) -> None:
-    """Front and side views of the torso curves over the scan, written as PNG."""
+    """Front and side views of the torso curves over the scan, and a top view of
+    a dozen of them, written as PNG (matplotlib without pyplot)."""
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
     from matplotlib.collections import LineCollection
+    from matplotlib.figure import Figure
 
     v = result.scan.vertices
-    sub = v[:: max(1, len(v) // 30000)]
-    fig, axes = plt.subplots(1, 3, figsize=(15, 9), gridspec_kw={"width_ratios": [1, 1, 1]})
+    sub = v[:: max(1, len(v) // SECTIONS_MAX_POINTS)]
+    fig = Figure(figsize=(15, 9), dpi=110)
+    axes = fig.subplots(1, 3)
     views = [(0, 2, "front (x, z)"), (1, 2, "side (y, z)")]
     u = np.linspace(0, 1, 200)
     drawn = result.curves[::every]
@@ -111,24 +121,25 @@ def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 
         ax.set_title(title)
         ax.set_xlabel("mm")
     ax = axes[2]
-    cmap = plt.get_cmap("viridis")
+    cmap = colormaps["viridis"]
     n = len(result.curves)
-    for k, c in enumerate(result.curves[:: max(1, n // 12)]):
-        p = c.curve.sample(300)
-        ax.plot(p[:, 0], p[:, 1], color=cmap(k / 12), lw=1.0, label=f"z={c.plane.origin[2]:.0f}")
+    top = result.curves[:: max(1, n // 12)]
+    lines = [c.curve.sample(300)[:, :2] for c in top]
+    ax.add_collection(LineCollection(lines, colors=[cmap(k / 12) for k in range(len(top))], linewidths=1.0))
+    for k, c in enumerate(top):  # legend entries only
+        ax.plot([], [], color=cmap(k / 12), lw=1.0, label=f"z={c.plane.origin[2]:.0f}")
+    if lines:
+        allp = np.vstack(lines)
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        pad = 0.05 * float((hi - lo).max())
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_aspect("equal")
     ax.set_title("top view (x, y), torso B-splines")
     ax.legend(fontsize=6, loc="upper right")
     fig.suptitle(f"{Path(result.scan.source).name}: {n} torso sections (blue; red = bridged over a hole)")
-    fig.tight_layout()
-
-    def w(tmp: str) -> None:
-        fig.savefig(tmp, dpi=110, format="png")
-
-    try:
-        atomic_write(path, w)
-    finally:
-        plt.close(fig)
+    fig.subplots_adjust(**SECTIONS_MARGINS)
+    atomic_write(path, lambda tmp: fig.savefig(tmp, format="png"))
 
 
 def write_sections(result: SectionsResult, out_dir: str | os.PathLike, picture: bool = True) -> list[Path]:
