@@ -16,6 +16,11 @@ from .output import atomic_write, write_json, write_text
 
 #: Version of the JSON files written by scanblock.
 SCHEMA_VERSION = "0.1"
+#: Decimals (of a mm) of the lengths in sections.json: 0.1 micrometre, as the
+#: control points; a tape girth computed another way then reads the same.
+LENGTH_DECIMALS = 4
+#: The lengths of each section that are rounded so.
+LENGTHS_ROUNDED = ("height_mm", "girth_mm", "tape_girth_mm", "noise_mm")
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,14 +35,16 @@ class SectionsResult:
         """JSON-ready result; every curve also in the scan's own frame and units."""
         fr = self.scan.frame
         # 0.1 micrometre in either frame
-        dec_scan = int(np.clip(round(4 + np.log10(fr.scale)), 4, 12))
+        dec_scan = int(np.clip(round(LENGTH_DECIMALS + np.log10(fr.scale)), 4, 12))
         out = []
         for c in self.curves:
             d = c.to_dict()
             d.pop("control_points_2d")
             d["height_mm"] = float(c.plane.origin[2])
+            for k in LENGTHS_ROUNDED:
+                d[k] = round(d[k], LENGTH_DECIMALS)
             ctrl = c.ctrl3d
-            d["control_points"] = np.round(ctrl, 4).tolist()
+            d["control_points"] = np.round(ctrl, LENGTH_DECIMALS).tolist()
             d["control_points_scan"] = np.round(fr.to_scan(ctrl), dec_scan).tolist()
             out.append(d)
         return {

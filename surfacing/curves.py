@@ -17,6 +17,7 @@ from scipy.interpolate import BSpline
 from scipy.optimize import brentq
 
 from .fitting import FitParams, fit_open, fit_periodic, periodic_coefficients, periodic_knots
+from .hull import hull_perimeter
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 
@@ -262,11 +263,7 @@ class ClosedCurve(_CurveBase):
     @cached_property
     def tape_length(self) -> float:
         """Girth as a tape measure takes it: the perimeter of the convex hull."""
-        from scipy.spatial import ConvexHull
-
-        p = self.sample(max(4096, 16 * len(self.ctrl)))[:, :2]
-        h = p[ConvexHull(p).vertices]
-        return _polyline_length(h, closed=True)
+        return hull_perimeter(self.sample(max(4096, 16 * len(self.ctrl)))[:, :2])
 
 
 @dataclass(frozen=True, eq=False)
@@ -293,8 +290,3 @@ class OpenCurve(_CurveBase):
     @cached_property
     def spline(self) -> BSpline:
         return BSpline(np.asarray(self.knots, dtype=float), np.asarray(self.ctrl, dtype=float), 3)
-
-
-def _polyline_length(p: np.ndarray, closed: bool) -> float:
-    q = np.vstack([p, p[:1]]) if closed else p
-    return float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum())
