@@ -100,6 +100,8 @@ def sections_csv(result: SectionsResult) -> str:
 SECTIONS_MARGINS = {"left": 0.04, "right": 0.99, "bottom": 0.06, "top": 0.92, "wspace": 0.12}
 #: Most scan points drawn in each view of sections.png (every k-th, deterministic).
 SECTIONS_MAX_POINTS = 30_000
+#: About this many sections are drawn in the top view of sections.png.
+TOP_VIEW_CURVES = 12
 
 
 def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 5) -> None:
@@ -111,6 +113,7 @@ def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 
     from matplotlib import colormaps
     from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
     v = result.scan.vertices
     sub = v[:: max(1, len(v) // SECTIONS_MAX_POINTS)]
@@ -130,20 +133,14 @@ def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 
     ax = axes[2]
     cmap = colormaps["viridis"]
     n = len(result.curves)
-    top = result.curves[:: max(1, n // 12)]
-    lines = [c.curve.sample(300)[:, :2] for c in top]
-    ax.add_collection(LineCollection(lines, colors=[cmap(k / 12) for k in range(len(top))], linewidths=1.0))
-    for k, c in enumerate(top):  # legend entries only
-        ax.plot([], [], color=cmap(k / 12), lw=1.0, label=f"z={c.plane.origin[2]:.0f}")
-    if lines:
-        allp = np.vstack(lines)
-        lo, hi = allp.min(axis=0), allp.max(axis=0)
-        pad = 0.05 * float((hi - lo).max())
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    top = result.curves[:: max(1, n // TOP_VIEW_CURVES)]
+    tints = [cmap(k / TOP_VIEW_CURVES) for k in range(len(top))]
+    ax.add_collection(LineCollection([c.curve.sample(300)[:, :2] for c in top], colors=tints, linewidths=1.0))
+    ax.autoscale_view()
+    ax.legend(handles=[Line2D([], [], color=t, lw=1.0, label=f"z={c.plane.origin[2]:.0f}") for t, c in zip(tints, top)],
+              fontsize=6, loc="upper right")
     ax.set_aspect("equal")
     ax.set_title("top view (x, y), torso B-splines")
-    ax.legend(fontsize=6, loc="upper right")
     fig.suptitle(f"{Path(result.scan.source).name}: {n} torso sections (blue; red = bridged over a hole)")
     fig.subplots_adjust(**SECTIONS_MARGINS)
     atomic_write(path, lambda tmp: fig.savefig(tmp, format="png"))

@@ -20,6 +20,10 @@ from .fitting import FitParams, fit_open, fit_periodic, periodic_coefficients, p
 from .hull import hull_perimeter
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
+#: The tape girth is the hull of the curve sampled at this many points at least...
+TAPE_MIN_SAMPLES = 4096
+#: ...and at this many per control point (a long curve with many).
+TAPE_SAMPLES_PER_CTRL = 16
 
 
 class _CurveBase:
@@ -263,7 +267,7 @@ class ClosedCurve(_CurveBase):
     @cached_property
     def tape_length(self) -> float:
         """Girth as a tape measure takes it: the perimeter of the convex hull."""
-        return hull_perimeter(self.sample(max(4096, 16 * len(self.ctrl)))[:, :2])
+        return hull_perimeter(self.sample(max(TAPE_MIN_SAMPLES, TAPE_SAMPLES_PER_CTRL * len(self.ctrl)))[:, :2])
 
 
 @dataclass(frozen=True, eq=False)

@@ -18,15 +18,27 @@ import numpy as np
 
 #: The coarse hull takes every COARSE_STEP-th sample.
 COARSE_STEP = 8
+#: Fewer samples than this (or a count that is no multiple of COARSE_STEP) go to Qhull whole.
+MIN_SAMPLES = 16 * COARSE_STEP
+#: A bridge's exact ends are sought within this many coarse steps of its coarse ends.
+BRIDGE_REACH = 2
+#: Turns and containment are decided to this fraction of the squared extent
+#: (rounding, not geometry: a straight run's middle samples turn by about 1e-16).
+RELATIVE_TOLERANCE = 1e-12
 #: Passes that drop the samples where the polygon turns right (a shallow dent
 #: between two coarse corners: such a sample is never a hull corner).
 SHALLOW_PASSES = 8
 
 
-def _qhull_perimeter(p: np.ndarray) -> float:
+def _qhull(p: np.ndarray) -> np.ndarray:
+    """Qhull's hull corners of 2D points, counter-clockwise."""
     from scipy.spatial import ConvexHull
 
-    return _perimeter(p[ConvexHull(p).vertices])
+    return ConvexHull(p).vertices
+
+
+def _qhull_perimeter(p: np.ndarray) -> float:
+    return _perimeter(p[_qhull(p)])
 
 
 def _perimeter(q: np.ndarray) -> float:
@@ -35,6 +47,11 @@ def _perimeter(q: np.ndarray) -> float:
 
 def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (a[:, 0] - o[:, 0]) * (b[:, 1] - o[:, 1]) - (a[:, 1] - o[:, 1]) * (b[:, 0] - o[:, 0])
+
+
+def _turns(h: np.ndarray) -> np.ndarray:
+    """(n,) the turn at each corner of the closed polygon h (positive: left)."""
+    return _cross(np.roll(h, 1, axis=0), h, np.roll(h, -1, axis=0))
 
 
 def _cyclic(start: int, stop: int, n: int) -> np.ndarray:
@@ -46,7 +63,7 @@ def _is_hull(p: np.ndarray, idx: np.ndarray, tol: float) -> bool:
     """p[idx] turns left (or goes straight) at every corner, winds once round
     its centre and holds every point of p."""
     h = p[idx]
-    if len(h) < 3 or np.any(_cross(np.roll(h, 1, axis=0), h, np.roll(h, -1, axis=0)) < -tol):
+    if len(h) < 3 or np.any(_turns(h) < -tol):
         return False
     c = h.mean(axis=0)
     ang = np.arctan2(h[:, 1] - c[1], h[:, 0] - c[0])
@@ -62,12 +79,10 @@ def _is_hull(p: np.ndarray, idx: np.ndarray, tol: float) -> bool:
 def _bridge(p: np.ndarray, a: int, b: int, n: int) -> tuple[int, int] | None:
     """The exact ends (ta, tb) of the hull edge that crosses the pocket between
     the coarse corners a and b: from the hull of the samples near them."""
-    from scipy.spatial import ConvexHull
-
-    m = COARSE_STEP
-    near_a, near_b = _cyclic(a - 2 * m, a + 2 * m, n), _cyclic(b - 2 * m, b + 2 * m, n)
+    r = BRIDGE_REACH * COARSE_STEP
+    near_a, near_b = _cyclic(a - r, a + r, n), _cyclic(b - r, b + r, n)
     w = np.concatenate([near_a, near_b])
-    hv = ConvexHull(p[w]).vertices
+    hv = _qhull(p[w])
     in_a = hv < len(near_a)
     for k in range(len(hv)):  # the counter-clockwise edge from a's side to b's
         nxt = (k + 1) % len(hv)
@@ -89,17 +104,15 @@ def hull_perimeter(points: np.ndarray) -> float:
     """
     p = np.asarray(points, dtype=float)
     n = len(p)
-    if n < 16 * COARSE_STEP or n % COARSE_STEP:
+    if n < MIN_SAMPLES or n % COARSE_STEP:
         return _qhull_perimeter(p)
     x, y = p[:, 0], p[:, 1]
     if float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)) < 0:
         p = p[::-1].copy()
-    from scipy.spatial import ConvexHull
-
     m = COARSE_STEP
     coarse = np.arange(0, n, m)
     nc = len(coarse)
-    hv = ConvexHull(p[coarse]).vertices
+    hv = _qhull(p[coarse])
     hv = np.roll(hv, -int(np.argmin(hv)))
     if np.any(np.diff(hv) <= 0):  # not in order along the curve: not a simple curve
         return _qhull_perimeter(p)
@@ -108,8 +121,7 @@ def hull_perimeter(points: np.ndarray) -> float:
     run = (nxt - hv) % nc == 1
     starts = coarse[hv[run]]  # runs end at the next coarse sample, or at n for the last
     on[(starts[:, None] + np.arange(m + 1)[None, :]).ravel() % n] = True
-    bridges = list(zip(coarse[hv[~run]].tolist(), coarse[nxt[~run]].tolist()))
-    for a, b in bridges:
+    for a, b in zip(coarse[hv[~run]].tolist(), coarse[nxt[~run]].tolist()):
         t = _bridge(p, a, b, n)
         if t is None:
             return _qhull_perimeter(p)
@@ -122,13 +134,12 @@ def hull_perimeter(points: np.ndarray) -> float:
         on[[ta, tb]] = True
     idx = np.flatnonzero(on)
     scale = float(np.ptp(p, axis=0).max()) or 1.0
-    tol = 1e-12 * scale * scale
+    tol = RELATIVE_TOLERANCE * scale * scale
     for _ in range(SHALLOW_PASSES):  # shallow dents between coarse corners
-        h = p[idx]
-        keep = _cross(np.roll(h, 1, axis=0), h, np.roll(h, -1, axis=0)) >= -tol
+        keep = _turns(p[idx]) >= -tol
         if keep.all():
             break
         idx = idx[keep]
-    if len(idx) >= 3 and _is_hull(p, idx, tol):
+    if _is_hull(p, idx, tol):
         return _perimeter(p[idx])
     return _qhull_perimeter(p)
