@@ -100,6 +100,9 @@ def sections_csv(result: SectionsResult) -> str:
 SECTIONS_MARGINS = {"left": 0.04, "right": 0.99, "bottom": 0.06, "top": 0.92, "wspace": 0.12}
 #: Most scan points drawn in each view of sections.png (every k-th, deterministic).
 SECTIONS_MAX_POINTS = 30_000
+#: Diameter of a scan point in sections.png, points (drawn as one batch of markers,
+#: faster than a scatter).
+SECTIONS_POINT_SIZE = 1.5
 #: About this many sections are drawn in the top view of sections.png.
 TOP_VIEW_CURVES = 12
 
@@ -125,7 +128,8 @@ def plot_sections(result: SectionsResult, path: str | os.PathLike, every: int = 
     pts = [c.points3d(u) for c in drawn]
     colours = ["tab:red" if c.bridged else "tab:blue" for c in drawn]
     for ax, (i, j, title) in zip(axes[:2], views):
-        ax.scatter(sub[:, i], sub[:, j], s=0.2, c="0.8", rasterized=True)
+        ax.plot(sub[:, i], sub[:, j], linestyle="none", marker="o", markersize=SECTIONS_POINT_SIZE,
+                markeredgewidth=0, color="0.8")
         ax.add_collection(LineCollection([p[:, [i, j]] for p in pts], colors=colours, linewidths=0.6))
         ax.set_aspect("equal")
         ax.set_title(title)

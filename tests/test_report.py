@@ -237,3 +237,23 @@ def test_pictures_draw_a_dense_scan_thinned_and_a_window_whole(result):
     kept = _drawn_points(v, "front", window)
     assert len(kept) < len(v) and len(inside) > 100
     assert {tuple(p) for p in inside} <= {tuple(p) for p in kept}  # nothing in the window is lost
+
+
+def test_depth_shading_draws_near_points_darker_and_last():
+    from matplotlib.colors import to_rgb
+    from matplotlib.figure import Figure
+
+    from scanblock.report.pictures import DEPTH_LEVELS, _draw_shaded
+
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(5000, 2))
+    depth = rng.uniform(-100.0, 100.0, 5000)
+    ax = Figure().add_subplot()
+    _draw_shaded(ax, q, depth, -100.0, 100.0)
+    lines = ax.get_lines()
+    assert 1 < len(lines) <= DEPTH_LEVELS
+    assert sum(len(ln.get_xdata()) for ln in lines) == len(q)  # every point, once
+    grey = [to_rgb(ln.get_color())[0] for ln in lines]
+    assert all(a > b for a, b in zip(grey, grey[1:]))  # drawn from light (far) to dark (near)
+    nearest = np.flatnonzero(depth == depth.max())[0]
+    assert q[nearest, 0] in lines[-1].get_xdata()

@@ -20,6 +20,10 @@ MAX_PICTURE_POINTS = 60_000
 #: Margins of the multi-view pictures, fractions of the figure (fixed: the views'
 #: axes are off, so matplotlib's tight layout would only cost its text measuring).
 PICTURE_MARGINS = {"left": 0.01, "right": 0.99, "bottom": 0.01, "top": 0.95, "wspace": 0.03}
+#: Grey levels of the scan points' depth shading: the points are drawn as markers,
+#: one batch per level from the far side to the near (a marker batch draws ~3x
+#: faster than a scatter whose every point has its own colour).
+DEPTH_LEVELS = 32
 CURVE_COLOURS = {"neck_line": "tab:red", "neck_min_girth": "tab:pink", "armscye_left": "tab:green",
                  "armscye_right": "tab:green", "waistline": "tab:blue"}
 
@@ -48,6 +52,22 @@ def _drawn_points(vertices: np.ndarray, view: str, window=None, max_points: int 
     return v[::max(1, -(-len(v) // max_points))]
 
 
+def _draw_shaded(ax, q: np.ndarray, depth: np.ndarray, lo: float, hi: float) -> None:
+    """Points (n, 2) shaded grey by depth (n,) between lo (light) and hi (dark),
+    in :data:`DEPTH_LEVELS` batches, the nearest drawn last."""
+    from matplotlib import colormaps
+
+    grey = colormaps["Greys"]
+    level = np.clip(((depth - lo) / ((hi - lo) or 1.0) * DEPTH_LEVELS).astype(int), 0, DEPTH_LEVELS - 1)
+    order = np.argsort(level, kind="stable")
+    bounds = np.searchsorted(level[order], np.arange(DEPTH_LEVELS + 1))
+    for i in range(DEPTH_LEVELS):
+        sel = order[bounds[i]:bounds[i + 1]]
+        if len(sel):
+            ax.plot(q[sel, 0], q[sel, 1], linestyle="none", marker="o", markersize=1.0, markeredgewidth=0,
+                    color=grey((i + 0.5) / DEPTH_LEVELS), alpha=0.7)
+
+
 def draw_view(ax, result, view: str, window=None, sections_every: int = 10, label_size: float = 6.0) -> None:
     """One view of the scan (points shaded by depth), its curves and landmarks."""
     _, _, d, ds = VIEWS[view]
@@ -55,9 +75,7 @@ def draw_view(ax, result, view: str, window=None, sections_every: int = 10, labe
     v = _drawn_points(result.scan.vertices, view, window)
     q = _project(v, view)
     depth = ds * v[:, d]
-    order = np.argsort(depth)
-    ax.scatter(q[order, 0], q[order, 1], s=1.0, c=depth[order], cmap="Greys", alpha=0.7, linewidths=0,
-               vmin=float(whole.min()), vmax=float(whole.max()))
+    _draw_shaded(ax, q, depth, float(whole.min()), float(whole.max()))
     body = result.body
     if body is not None:
         from matplotlib.collections import LineCollection
