@@ -224,8 +224,14 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
         part = replace(scan, vertices=v2, faces=f2, face_cross=cr)
     else:
         part = replace(scan, vertices=v[keep])
-    secs = horizontal_sections(part, z_lo + params.margin_mm, z_hi - params.margin_mm,
-                               replace(sections, spacing_mm=params.section_spacing_mm))
+    z0, z1 = z_lo + params.margin_mm, z_hi - params.margin_mm
+    every = params.section_spacing_mm / OWN_POINTS_SPACING_MM
+    shared = abs(every - round(every)) < 1e-9  # the lofted heights are among the own points' sections
+    if shared:
+        fine = horizontal_sections(part, z0, z1, replace(sections, spacing_mm=OWN_POINTS_SPACING_MM))
+        secs = fine[::int(round(every))]
+    else:
+        secs = horizontal_sections(part, z0, z1, replace(sections, spacing_mm=params.section_spacing_mm))
     loops, bridged = [], 0
     for sec in secs:
         t = sec.torso
@@ -233,7 +239,11 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
             loops.append((float(sec.plane.origin[2]), t.points))
             bridged += int(t.bridged)
     surf = loft(loops, params, fit, label)
-    own = own_points(part, *surf.z_range, sections, params.own_points_mm)
+    if shared:
+        own = _near_loops(part, [s for s in fine if surf.z_range[0] <= s.plane.origin[2] <= surf.z_range[1]],
+                          *surf.z_range, params.own_points_mm)
+    else:
+        own = own_points(part, *surf.z_range, sections, params.own_points_mm)
     return replace(surf, bridged_sections=bridged, deviation=surf.measure_deviation(own))
 
 
@@ -242,9 +252,14 @@ def own_points(scan: Scan, z_lo: float, z_hi: float, sections: SectionParams = S
     """The scan points of the torso between two heights: those within
     ``reach_mm`` of a torso loop of sections ``OWN_POINTS_SPACING_MM`` apart (an arm or a hand beside
     the torso is further from every torso loop).  Independent of any fit."""
+    secs = horizontal_sections(scan, z_lo, z_hi, replace(sections, spacing_mm=OWN_POINTS_SPACING_MM))
+    return _near_loops(scan, secs, z_lo, z_hi, reach_mm)
+
+
+def _near_loops(scan: Scan, secs: list, z_lo: float, z_hi: float, reach_mm: float) -> np.ndarray:
+    """The scan points between two heights within ``reach_mm`` of a torso loop of ``secs``."""
     from scipy.spatial import cKDTree
 
-    secs = horizontal_sections(scan, z_lo, z_hi, replace(sections, spacing_mm=OWN_POINTS_SPACING_MM))
     loops = [np.column_stack([s.torso.points, np.full(len(s.torso.points), s.plane.origin[2])])
              for s in secs if s.torso is not None]
     v = scan.vertices

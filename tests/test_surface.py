@@ -31,3 +31,25 @@ def test_loft_of_analytic_sections_is_the_analytic_surface():
     assert np.allclose(d_after, d_before, atol=1e-8)
     # the seam is at the back (+y) of every section
     assert (s.grid([0.0], v)[:, 0, 1] > 100.0).all()
+
+
+
+def test_sections_shared_with_the_own_points_give_the_separately_cut_surface(sample_scans):
+    """A loft spacing that is a multiple of the own points' spacing takes its sections
+    from their cut: the surface and deviation are those of separate cuts."""
+    from dataclasses import replace
+
+    from surfacing.sections import SectionParams, horizontal_sections
+    from surfacing.surface import OWN_POINTS_SPACING_MM, own_points, surface_between
+
+    scan = sample_scans["female_average"]
+    p = SurfaceParams(section_spacing_mm=2.0 * OWN_POINTS_SPACING_MM)
+    a = surface_between(scan, 900.0, 1000.0, params=p)
+    secs = horizontal_sections(scan, 900.0 + p.margin_mm, 1000.0 - p.margin_mm,
+                               replace(SectionParams(), spacing_mm=p.section_spacing_mm))
+    b = loft([(float(s.plane.origin[2]), s.torso.points) for s in secs if s.torso is not None], p)
+    assert np.array_equal(a.ctrl, b.ctrl)
+    assert a.deviation == a.measure_deviation(own_points(scan, *a.z_range, reach_mm=p.own_points_mm))
+    assert a.deviation["n"] > 150 and a.deviation["p95_mm"] < 3.0
+    c = surface_between(scan, 900.0, 1000.0, params=replace(p, section_spacing_mm=2.5))  # cut on its own
+    assert c.ctrl.shape[1] == a.ctrl.shape[1] and c.deviation["p95_mm"] < 3.0
