@@ -72,6 +72,16 @@ class Body:
             self._curves[i] = self.stack[i].fit("torso", self.fit_params)
         return self._curves[i]
 
+    def torsos(self, indices) -> list[SectionCurve | None]:
+        """The fitted torso curves of stack planes ``indices`` (cached; those not
+        fitted yet are fitted together, which is faster than one by one)."""
+        idx = list(indices)
+        todo = [i for i in dict.fromkeys(idx) if i not in self._curves and self.stack[i].torso is not None]
+        fits = ClosedCurve.fit_many([self.stack[i].torso.points for i in todo], self.fit_params)
+        for i, f in zip(todo, fits):
+            self._curves[i] = SectionCurve(self.stack[i].plane, f, "torso", self.stack[i].torso.bridged)
+        return [self.torso(i) for i in idx]
+
     def fit_loop(self, plane: Plane, points: np.ndarray, label: str = "torso") -> SectionCurve:
         """Fit a loop's points as a section curve in ``plane``."""
         return SectionCurve(plane, ClosedCurve.fit(points, self.fit_params), label)

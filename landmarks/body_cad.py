@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from surfacing import CadCurve, CadDocument, CadMesh, CadPoint, CadSurface, Plane, SectionCurve
+from surfacing import CadCurve, CadDocument, CadMesh, CadPoint, CadSurface, Plane
 from surfacing.params import Params, nested, param
 from surfacing.surface import MIN_SECTIONS, BSplineSurface, SurfaceParams, surface_between
 
@@ -132,8 +132,8 @@ def cad_document(result: LandmarkResult, surfaces: dict[str, BSplineSurface], fr
     body = result.body
     if body is not None and section_every_mm > 0:
         step = max(1, int(round(section_every_mm / max(body.section_params.spacing_mm, 1e-9))))
-        for i in range(0, len(body.heights), step):
-            c: SectionCurve | None = body.torso(i)
+        every = range(0, len(body.heights), step)
+        for i, c in zip(every, body.torsos(every)):
             if c is not None:
                 curves.append(CadCurve(f"section_{body.heights[i]:.0f}mm", c.curve, _ToScan(c.plane, fr),
                                        "sections"))

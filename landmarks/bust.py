@@ -64,13 +64,11 @@ def find_bust(body: Body, axilla_z: float, side: str, p: BustParams,
     lo = max(axilla_z - p.range_below_axilla_mm[1], p.height_fraction[0] * stature)
     hi = min(axilla_z - p.range_below_axilla_mm[0], p.height_fraction[1] * stature)
     rows = []
-    for i, z in enumerate(body.heights):
-        if lo <= z <= hi:
-            c = body.torso(i)
-            if c is not None:
-                q = _prominent(c, d, sgn, axilla_x)
-                if q is not None:
-                    rows.append((z, float(q @ d), q))
+    inside = [i for i, z in enumerate(body.heights) if lo <= z <= hi]
+    for i, c in zip(inside, body.torsos(inside)):
+        q = None if c is None else _prominent(c, d, sgn, axilla_x)
+        if q is not None:
+            rows.append((body.heights[i], float(q @ d), q))
     lid = f"bust_{side}"
     if len(rows) < 3:
         return Landmark.missing(lid, "no bust sections below the axilla")

@@ -155,7 +155,7 @@ def minimum_girth(body: Body, p: NeckParams) -> MinimumGirth | None:
         raw = np.array([body.stack[i].torso.length for i in idx])
         k = int(np.argmin(raw))
         idx = idx[max(0, k - p.refine_sections): k + p.refine_sections + 1]
-    cands = [(i, body.torso(i)) for i in idx]
+    cands = list(zip(idx, body.torsos(idx)))
     cands = [(i, c) for i, c in cands if c is not None]
     if not cands:
         return None

@@ -105,15 +105,14 @@ def find_waist(body: Body, axilla_z: float, p: WaistParams,
     hi = axilla_z + p.profile_above_axilla_mm
     window = (p.height_fraction[0] * stature, min(p.height_fraction[1] * stature, axilla_z - p.range_margin_mm))
     zs, ys = [], []
-    for i, z in enumerate(body.heights):
-        if lo <= z <= hi:
-            c = body.torso(i)
-            if c is None:
-                continue
-            _, back = midline_points(c, p.midline_x_mm)
-            if back is not None:
-                zs.append(z)
-                ys.append(back[1])
+    inside = [i for i, z in enumerate(body.heights) if lo <= z <= hi]
+    for i, c in zip(inside, body.torsos(inside)):
+        if c is None:
+            continue
+        _, back = midline_points(c, p.midline_x_mm)
+        if back is not None:
+            zs.append(body.heights[i])
+            ys.append(back[1])
     zs, ys = np.array(zs), np.array(ys)
     if len(zs) >= p.min_sections:
         # a back point far off its neighbours' is a bridge across a scanner hole

@@ -83,7 +83,7 @@ def sections_of(result) -> SectionsResult:
     """The torso sections of a landmark run (its 2 mm stack, already cut and
     partly fitted) as a :class:`SectionsResult`, without loading the scan again."""
     body = result.body
-    curves = [c for c in (body.torso(i) for i in range(len(body.stack))) if c is not None]
+    curves = [c for c in body.torsos(range(len(body.stack))) if c is not None]
     return SectionsResult(result.scan, curves, {})
 
 

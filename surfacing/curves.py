@@ -16,7 +16,8 @@ import numpy as np
 from scipy.interpolate import BSpline
 from scipy.optimize import brentq
 
-from .fitting import FitParams, fit_open, fit_periodic, periodic_coefficients, periodic_knots
+from .fitting import FitParams, fit_open, periodic_coefficients, periodic_knots
+from .periodic import PeriodicFit, fit_periodic, fit_periodic_many
 from .hull import hull_perimeter
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
@@ -235,7 +236,15 @@ class ClosedCurve(_CurveBase):
     @classmethod
     def fit(cls, points: np.ndarray, params: FitParams = FitParams()) -> "ClosedCurve":
         """Fit an ordered closed loop of (N, 2) points."""
-        r = fit_periodic(points, params)
+        return cls._of(fit_periodic(points, params))
+
+    @classmethod
+    def fit_many(cls, loops: list[np.ndarray], params: FitParams = FitParams()) -> list["ClosedCurve"]:
+        """Fit many ordered closed loops of (N_i, 2) points at once (each as :meth:`fit` would)."""
+        return [cls._of(r) for r in fit_periodic_many(loops, params)]
+
+    @classmethod
+    def _of(cls, r: PeriodicFit) -> "ClosedCurve":
         return cls(ctrl=r.ctrl, noise=r.noise, lam=r.lam, rms=r.rms)
 
     @property

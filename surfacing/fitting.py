@@ -1,10 +1,9 @@
 """Smoothing B-spline fits of section loops and profiles.
 
 Closed loops are fitted as periodic cubic P-splines (penalised regression
-splines, Eilers & Marx) on uniform knots: the points are resampled at uniform
-arc length, so the normal equations are circulant and are solved exactly with
-the FFT.  Open profiles use clamped knots and a generalised eigenbasis.  In
-both cases the penalty weight is not a constant: it follows from the noise
+splines, Eilers & Marx) on uniform knots (:mod:`surfacing.periodic`).  Open
+profiles use clamped knots and a generalised eigenbasis.  In both cases the
+penalty weight is not a constant: it follows from the noise
 variance estimated from the data itself (second differences of the raw points
 normal to the curve), so a clean scan keeps its detail and a noisy
 one is smoothed as much as its noise demands: the penalty weight is the
@@ -14,14 +13,12 @@ largest whose residual stays within the noise budget (discrepancy principle).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
-
 import numpy as np
 from scipy.interpolate import BSpline
 
 from .errors import ParameterError
 from .params import Bounds, Params, param
-from .noise import estimate_noise, fast_median, merge_clusters
+from .noise import estimate_noise, merge_clusters
 
 
 @dataclass(frozen=True)
@@ -96,261 +93,41 @@ def periodic_coefficients(ctrl: np.ndarray) -> np.ndarray:
     k = len(ctrl)
     return ctrl[(np.arange(k + 3) - 3) % k]
 
-
-def _cardinal_weights(r: int) -> np.ndarray:
-    """Values of the cardinal cubic B-spline (support [0, 4]) at i / r, i < 4r."""
-    x = np.arange(4 * r) / r
-    t = np.arange(5, dtype=float)
-    return BSpline.basis_element(t, extrapolate=False)(x)
-
-
-@lru_cache(maxsize=64)
-def _periodic_system(k: int, r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sample indices and weights of B^T and the eigenvalues of B^T B.
-
-    With k uniform spans sampled r times each, column j of the design matrix
-    B is the cardinal B-spline at samples r*j ... r*j + 4r - 1 (mod k*r), so
-    B^T B is circulant and diagonal in the Fourier basis.
-    """
-    m = k * r
-    w = np.nan_to_num(_cardinal_weights(r))
-    idx = (r * np.arange(k)[:, None] + np.arange(4 * r)[None, :]) % m
-    col = np.zeros(k)
-    for shift in range(4):  # overlap of column 0 with column `shift`
-        if shift < k:
-            ov = float(np.sum(w[r * shift:] * w[: 4 * r - r * shift]))
-            col[shift % k] += ov
-            if shift:
-                col[(-shift) % k] += ov
-    beta = np.real(np.fft.fft(col))
-    return idx, w, beta
-
-
-def _choose_lambda(ghat2: np.ndarray, beta: np.ndarray, delta: np.ndarray, sq_norm: float,
-                   target: float, grid: tuple[float, float, int]) -> float:
-    """The largest penalty weight whose residual stays within the noise budget.
+def choose_lambdas(ghat2: np.ndarray, beta: np.ndarray, delta: np.ndarray, sq_norm: np.ndarray,
+                   target: np.ndarray, grid: tuple[float, float, int]) -> np.ndarray:
+    """The largest penalty weight whose residual stays within the noise budget,
+    for each of G fits sharing one basis.
 
     This is the discrepancy principle (Reinsch's criterion for smoothing
     splines): the smoothest curve that is statistically consistent with the
     measured noise.
 
     Args:
-        ghat2: (K,) squared norms of the right-hand side in a basis that
+        ghat2: (G, K) squared norms of the right-hand side in a basis that
             diagonalises both B^T B and the penalty, summed over coordinates.
         beta, delta: (K,) eigenvalues of B^T B and of the penalty.
-        sq_norm: squared norm of the (centred) data.
-        target: the residual sum of squares the noise alone explains.
+        sq_norm: (G,) squared norm of the (centred) data.
+        target: (G,) the residual sum of squares the noise alone explains.
         grid: log10 range and count of the weights tried.
+
+    Returns:
+        (G,) penalty weights.
     """
     lo, hi, n = grid
     lams = np.max(beta) * 10.0 ** np.linspace(lo, hi, int(n))
     den = beta[None, :] + lams[:, None] * delta[None, :]
-    rss = sq_norm - np.sum(ghat2[None, :] * (2.0 / den - beta[None, :] / den**2), axis=1)
-    ok = np.flatnonzero(rss <= target)
-    if ok.size == 0:
-        return float(lams[0])
-    i = int(ok.max())
-    if i + 1 < len(lams):  # interpolate the crossing in log(lambda)
-        r0, r1 = rss[i], rss[i + 1]
-        f = (target - r0) / (r1 - r0) if r1 > r0 else 0.0
-        return float(np.exp(np.log(lams[i]) + f * (np.log(lams[i + 1]) - np.log(lams[i]))))
-    return float(lams[i])
-
-
-@dataclass(frozen=True, eq=False)
-class PeriodicFit:
-    """Result of a closed fit: control points and the fit's diagnostics."""
-
-    ctrl: np.ndarray
-    noise: float
-    lam: float
-    rms: float
-
-
-def smooth_loop(points: np.ndarray, window: int) -> np.ndarray:
-    """Circular moving average of an ordered loop over ``window`` points."""
-    p = np.asarray(points, dtype=float)
-    if window <= 1 or len(p) <= 2 * window:
-        return p
-    kern = np.ones(window) / window
-    ext = np.vstack([p[-(window // 2):], p, p[: window - 1 - window // 2]])
-    return np.column_stack([np.convolve(ext[:, j], kern, mode="valid") for j in range(p.shape[1])])
-
-
-def resample_closed(points: np.ndarray, m: int, seam: np.ndarray | None = None,
-                    window: int = 1, smoothed: np.ndarray | None = None
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Resample a closed polyline at m points of uniform arc length.
-
-    Args:
-        points: (N, 2) ordered loop (not repeating the first point).
-        m: number of samples.
-        seam: optional (2,) unit direction; sampling starts where the ray from
-            the polygon centroid along it crosses the loop.
-        window: the arc length is measured on a copy of the loop smoothed by a
-            circular moving average of this many points, so that noise does
-            not jitter the parameter (the samples still interpolate the raw
-            points).
-        smoothed: the loop already smoothed with ``window`` (saves the work).
-
-    Returns:
-        (samples, fraction of the way along its polyline segment of each
-        sample, parameter in [0, 1) of each input point)
-    """
-    p = np.asarray(points, dtype=float)
-    n = len(p)
-    q = smooth_loop(p, window) if smoothed is None else smoothed
-    qc = np.vstack([q, q[:1]])
-    seg = np.linalg.norm(np.diff(qc, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    total = float(s[-1])
-    s0 = 0.0
-    if seam is not None:
-        c = q.mean(axis=0)
-        d = qc - c
-        side = d[:, 0] * seam[1] - d[:, 1] * seam[0]
-        along = d @ seam
-        cross = np.flatnonzero(((side[:-1] <= 0) & (side[1:] > 0)) | ((side[:-1] > 0) & (side[1:] <= 0)))
-        if cross.size:
-            f = side[cross] / (side[cross] - side[cross + 1])
-            proj = along[cross] + f * (along[cross + 1] - along[cross])
-            j = int(np.argmax(proj))
-            s0 = float(s[cross[j]] + f[j] * seg[cross[j]])
-    target = (s0 + total * np.arange(m) / m) % total
-    idx = np.clip(np.searchsorted(s, target, side="right") - 1, 0, n - 1)
-    frac = np.where(seg[idx] > 0, (target - s[idx]) / np.where(seg[idx] > 0, seg[idx], 1.0), 0.0)
-    pc = np.vstack([p, p[:1]])
-    samples = pc[idx] + frac[:, None] * (pc[idx + 1] - pc[idx])
-    u_raw = np.mod(s[:-1] - s0, total) / total
-    return samples, frac, u_raw
-
-
-def _noise_rss(sigma: float, frac: np.ndarray, components: float) -> float:
-    """Residual sum of squares that noise alone puts into the resampled points.
-
-    Each sample interpolates two raw points a fraction ``frac`` apart, so it
-    carries ``frac**2 + (1 - frac)**2`` of their variance.  ``components`` is 2
-    when tangential scatter counts as much as the measured normal ``sigma``
-    (chord-length parameter), 1 when each point sits at its own foot
-    parameter so that only the normal scatter remains.
-    """
-    return components * sigma**2 * float(np.sum(frac**2 + (1.0 - frac) ** 2))
-
-
-def _apply_basis(c: np.ndarray, k: int, r: int) -> np.ndarray:
-    """The curve at its k*r uniform samples, B @ c, from the four control
-    points that act on each sample."""
-    _, w, _ = _periodic_system(k, r)
-    j = np.arange(k * r)
-    span, rem = j // r, j % r
-    out = np.zeros((k * r, c.shape[1]))
-    for t in range(4):
-        out += w[rem + r * t][:, None] * c[(span - t) % k]
+    rss = sq_norm[:, None] - np.sum(ghat2[:, None, :] * (2.0 / den - beta[None, :] / den**2)[None], axis=2)
+    ok = rss <= target[:, None]
+    found = ok.any(axis=1)
+    i = np.where(found, len(lams) - 1 - np.argmax(ok[:, ::-1], axis=1), 0)
+    out = lams[i]
+    g = np.flatnonzero(found & (i + 1 < len(lams)))  # interpolate the crossing in log(lambda)
+    if g.size:
+        j = i[g]
+        r0, r1 = rss[g, j], rss[g, j + 1]
+        f = np.where(r1 > r0, (target[g] - r0) / np.where(r1 > r0, r1 - r0, 1.0), 0.0)
+        out[g] = np.exp(np.log(lams[j]) + f * (np.log(lams[j + 1]) - np.log(lams[j])))
     return out
-
-
-def _solve_periodic(samp: np.ndarray, frac: np.ndarray, k: int, r: int, sigma: float,
-                    n_raw: int, params: FitParams, components: float) -> tuple[np.ndarray, float]:
-    """Penalised fit of k*r uniform samples; returns (control points, lambda)."""
-    idx, w, beta = _periodic_system(k, r)
-    mean = samp.mean(axis=0)
-    cen = samp - mean
-    g = np.einsum("kij,i->kj", cen[idx], w)
-    ghat = np.fft.fft(g, axis=0)
-    delta = (2.0 * np.sin(np.pi * np.arange(k) / k)) ** (2 * params.penalty_order)
-    ghat2 = np.sum(np.abs(ghat) ** 2, axis=1) / k
-    tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 * params.noise_correlation / n_raw)
-    target = params.noise_factor * tol * _noise_rss(sigma, frac, components)
-    lam = _choose_lambda(ghat2, beta, delta, float(np.sum(cen**2)), target, params.lambda_grid)
-    c = np.real(np.fft.ifft(ghat / (beta + lam * delta)[:, None], axis=0)) + mean
-    return c, lam
-
-
-def _project_params(pts: np.ndarray, spline: BSpline, dense: np.ndarray, guess: np.ndarray,
-                    reach: int) -> np.ndarray:
-    """Parameter of each point's foot on a closed spline: the nearest of the
-    ``dense`` samples within ``reach`` of the guessed sample index, then two
-    Newton steps on (C(u) - p) . C'(u) = 0."""
-    nd = len(dense)
-    off = np.arange(-reach, reach + 1)
-    cand = (np.round(guess).astype(np.int64)[:, None] + off[None, :]) % nd
-    diff = dense[cand] - pts[:, None, :]
-    j = cand[np.arange(len(pts)), np.argmin(np.einsum("ijk,ijk->ij", diff, diff), axis=1)]
-    u = j / nd
-    d1s, d2s = spline.derivative(1), spline.derivative(2)
-    for _ in range(2):
-        c, d1, d2 = spline(u), d1s(u), d2s(u)
-        e = c - pts
-        g = np.einsum("ij,ij->i", e, d1)
-        h = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", e, d2)
-        u = u - np.where(h > 0, g / np.where(h > 0, h, 1.0), 0.0)
-    return np.mod(u, 1.0)
-
-
-def fit_periodic(points: np.ndarray, params: FitParams = FitParams()) -> PeriodicFit:
-    """Fit a periodic cubic smoothing B-spline to an ordered closed loop.
-
-    Two passes: a pilot fit on the (window-smoothed) chord-length parameter,
-    then a fit on the parameter of each point's foot on the pilot curve, which
-    removes the random-walk drift that noise puts into chord lengths.
-
-    Args:
-        points: (N, 2) ordered loop points in mm.
-        params: fit parameters.
-
-    Returns:
-        Control points (K, 2) on uniform knots, the noise estimate, the penalty
-        weight and the RMS normal residual at the raw points.
-    """
-    pts = merge_clusters(points, True, params.cluster_fraction, params.cluster_majority)
-    n = len(pts)
-    if n < 4:
-        raise ParameterError("a closed curve needs at least 4 points")
-    seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]), axis=0), axis=1)
-    if not np.isfinite(seg).all():
-        raise ParameterError("a closed curve needs finite points")
-    spread = np.linalg.svd(pts - pts.mean(axis=0), compute_uv=False)
-    if spread[-1] <= 1e-9 * spread[0] or np.ptp(pts, axis=0).max() < 1e-6:  # coincident or collinear
-        raise ParameterError("a closed curve needs points that span an area")
-    med = fast_median(seg)
-    step = med if med > 0 else float(seg.mean() + 1e-12)
-    sigma = max(estimate_noise(pts, True, params.noise_scale_mm, params.noise_correlation_mm),
-                params.min_noise_mm)
-    noisy = sigma > params.reparameterise_above_mm
-    window = int(max(1, round(params.parameter_window_mm / step))) if noisy else 1
-    window += 1 - window % 2
-    sm = smooth_loop(pts, window)
-    perim = float(np.linalg.norm(np.diff(np.vstack([sm, sm[:1]]), axis=0), axis=1).sum())
-    q = params.knot_quantum
-    k = int(np.clip(q * round(perim / params.knot_spacing_mm / q), params.min_knots, params.max_knots))
-    r = params.samples_per_span
-    m = k * r
-    seam = np.asarray(params.seam_direction, dtype=float)
-    seam = seam / np.linalg.norm(seam) if np.linalg.norm(seam) > 0 else None
-    samp, frac, u_raw = resample_closed(pts, m, seam, window, sm)
-    passes = params.reparameterise if noisy else 0
-    c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params,
-                             components=2 * params.pilot_smoothing if passes else 2)
-    for _ in range(passes):
-        spline = BSpline(periodic_knots(k), periodic_coefficients(c), 3, extrapolate="periodic")
-        nd = 2 * m
-        dense = spline(np.arange(nd) / nd)
-        seglen = np.linalg.norm(np.diff(np.vstack([dense, dense[:1]]), axis=0), axis=1)
-        cum = np.concatenate([[0.0], np.cumsum(seglen)])
-        uf = _project_params(pts, spline, dense, u_raw * nd, reach=max(8, nd // 32))
-        u_new = np.interp(uf * nd, np.arange(nd + 1), cum) / cum[-1]
-        order = np.argsort(u_new, kind="stable")
-        us, ps = u_new[order], pts[order]
-        u_ext = np.concatenate([us - 1.0, us, us + 1.0])
-        p_ext = np.vstack([ps, ps, ps])
-        uj = np.arange(m) / m
-        j = np.clip(np.searchsorted(u_ext, uj, side="right") - 1, 0, len(u_ext) - 2)
-        du = u_ext[j + 1] - u_ext[j]
-        frac = np.where(du > 0, (uj - u_ext[j]) / np.where(du > 0, du, 1.0), 0.0)
-        samp = p_ext[j] + frac[:, None] * (p_ext[j + 1] - p_ext[j])
-        c, lam = _solve_periodic(samp, frac, k, r, sigma, n, params, components=1)
-    res = _apply_basis(c, k, r) - samp
-    return PeriodicFit(ctrl=c, noise=sigma, lam=lam, rms=float(np.sqrt(np.mean(np.sum(res**2, axis=1)))))
 
 
 def clamped_knots(k: int) -> np.ndarray:
@@ -401,6 +178,7 @@ def fit_open(points: np.ndarray, params: FitParams = FitParams()) -> tuple[np.nd
     sq_norm = float(np.sum((samp - mean) ** 2))
     tol = 1.0 + params.noise_tolerance_sd * np.sqrt(2.0 / len(pts))
     target = params.noise_factor * tol * sigma**2 * m * (2.0 / 3.0) * 2.0
-    lam = _choose_lambda(np.sum(ghat**2, axis=1), np.ones(n), evals, sq_norm, target, params.lambda_grid)
+    lam = float(choose_lambdas(np.sum(ghat**2, axis=1)[None], np.ones(n), evals, np.array([sq_norm]),
+                               np.array([target]), params.lambda_grid)[0])
     c = li.T @ (evecs @ (ghat / (1.0 + lam * evals)[:, None])) + mean
     return t, c, sigma

@@ -349,10 +349,8 @@ def body_sections(scan: Scan, params: SectionParams = SectionParams(),
     """Horizontal sections from the crotch to the top of the head, and the
     B-spline fits of their torso loops (pass ``fit=None`` to skip fitting)."""
     secs = horizontal_sections(scan, scan.crotch_height + params.spacing_mm, scan.stature - 0.5, params)
-    curves: list[SectionCurve] = []
-    if fit is not None:
-        for s in secs:
-            c = s.fit("torso", fit)
-            if c is not None:
-                curves.append(c)
-    return secs, curves
+    if fit is None:
+        return secs, []
+    have = [s for s in secs if s.torso is not None]
+    fits = ClosedCurve.fit_many([s.torso.points for s in have], fit)  # together: faster than one by one
+    return secs, [SectionCurve(s.plane, f, "torso", s.torso.bridged) for s, f in zip(have, fits)]

@@ -21,7 +21,8 @@ from scipy.interpolate import BSpline
 
 from .errors import ParameterError
 from .cleaning import compact
-from .fitting import FitParams, clamped_knots, fit_periodic, periodic_knots
+from .fitting import FitParams, clamped_knots, periodic_knots
+from .periodic import fit_periodic_many
 from .params import Params, param
 from .planes import Plane
 from .scan import Scan
@@ -166,7 +167,7 @@ def loft(loops: list[tuple[float, np.ndarray]], params: SurfaceParams = SurfaceP
     fp = replace(fit, min_knots=k, max_knots=k, seam_direction=(0.0, 1.0),
                  noise_factor=fit.noise_factor * params.section_noise_factor)
     zs = np.array([z for z, _ in loops])
-    ctrl = np.array([fit_periodic(p, fp).ctrl for _, p in loops])  # (ns, k, 2)
+    ctrl = np.array([f.ctrl for f in fit_periodic_many([p for _, p in loops], fp)])  # (ns, k, 2)
     v = (zs - zs[0]) / (zs[-1] - zs[0])
     spans = int(max(1, round((zs[-1] - zs[0]) / params.v_knot_spacing_mm)))
     spans = min(spans, len(loops) - 3)

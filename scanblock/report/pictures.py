@@ -81,7 +81,7 @@ def draw_view(ax, result, view: str, window=None, sections_every: int = 10, labe
         from matplotlib.collections import LineCollection
 
         u = np.linspace(0, 1, 200)
-        curves = (body.torso(i) for i in range(0, len(body.heights), sections_every))
+        curves = body.torsos(range(0, len(body.heights), sections_every))
         lines = [_project(c.points3d(u), view) for c in curves if c is not None]
         ax.add_collection(LineCollection(lines, colors="tab:orange", linewidths=0.3, alpha=0.6))
     for name, c in result.curves.items():

@@ -152,8 +152,8 @@ def figure(result, max_faces: int = MAX_VIEW_FACES, sections_every: int = 10):
     body = result.body
     if body is not None:
         parts = []
-        for i in range(0, len(body.heights), sections_every):
-            c = body.torso(i)
+        every = range(0, len(body.heights), sections_every)
+        for c in body.torsos(every):
             if c is not None:
                 parts += [_lift(c.points3d(np.linspace(0, 1, 90)), normals, tree), np.full((1, 3), np.nan)]
         if parts:
