@@ -13,6 +13,7 @@ largest whose residual stays within the noise budget (discrepancy principle).
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import numpy as np
 from scipy.interpolate import BSpline
 
@@ -92,6 +93,7 @@ def periodic_coefficients(ctrl: np.ndarray) -> np.ndarray:
     """Wrap k periodic control points into the k + 3 coefficients scipy needs."""
     k = len(ctrl)
     return ctrl[(np.arange(k + 3) - 3) % k]
+
 
 def choose_lambdas(ghat2: np.ndarray, beta: np.ndarray, delta: np.ndarray, sq_norm: np.ndarray,
                    target: np.ndarray, grid: tuple[float, float, int]) -> np.ndarray:
