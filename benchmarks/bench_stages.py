@@ -8,9 +8,10 @@ files, the landmark and measurement files, each block format, the body surfaces,
 each CAD file and the report.  The sizes are the average sample as it is (12k
 vertices, the size of a real scan) and subdivided past each size and simplified
 to it (``pip install -e ".[bench]"``); a table of seconds and shares is printed
-and, with ``--out``, written as Markdown.
+and, with ``--out``, written as Markdown.  With ``--repeat N`` each size runs
+N times and each stage's fastest time is kept (the total is their sum).
 
-    python benchmarks/bench_stages.py [--sizes 12k,200k,1M,2M] [--out FILE]
+    python benchmarks/bench_stages.py [--sizes 12k,200k,1M,2M] [--repeat 3] [--out FILE]
 """
 
 from __future__ import annotations
@@ -88,6 +89,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sizes", default="12k,200k,1M,2M")
     ap.add_argument("--out", help="also write the table here (.md)")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="fresh processes per size; each stage's fastest is reported (this VM's runs vary by 20 %%)")
     ap.add_argument("--one", nargs=2, metavar=("SCAN", "OUT"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
@@ -102,9 +105,12 @@ def main() -> None:
                 path = SAMPLE
             else:
                 path = make_mesh_apart(n, Path(tmp))
-            p = subprocess.run([sys.executable, __file__, "--one", str(path), str(Path(tmp) / f"out_{n}")],
-                               capture_output=True, text=True, check=True)
-            cols.append(json.loads(p.stdout.strip().splitlines()[-1]))
+            runs = []
+            for _ in range(max(1, args.repeat)):
+                p = subprocess.run([sys.executable, __file__, "--one", str(path), str(Path(tmp) / f"out_{n}")],
+                                   capture_output=True, text=True, check=True)
+                runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
+            cols.append({k: min(r[k] for r in runs) for k in runs[0]})
             print(f"{int(cols[-1]['vertices']):,} vertices: {sum(v for k, v in cols[-1].items() if k != 'vertices'):.1f} s",
                   flush=True)
     stages = [k for k in cols[0] if k != "vertices"]
@@ -118,7 +124,8 @@ def main() -> None:
     table = "\n".join(lines)
     print(table)
     if args.out:
-        Path(args.out).write_text(f"<!-- made by: python benchmarks/bench_stages.py --sizes {args.sizes} -->\n\n"
+        Path(args.out).write_text(f"<!-- made by: python benchmarks/bench_stages.py --sizes {args.sizes} "
+                                  f"--repeat {args.repeat} -->\n\n"
                                   f"# Stages of `scanblock run`, one core, one fresh process per size\n\n"
                                   f"{table}\n", encoding="utf-8")
 

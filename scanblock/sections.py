@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from surfacing import FitParams, Scan, SectionCurve, SectionParams, body_sections, prepare_scan
+from surfacing import FitParams, Scan, SectionCurve, SectionParams, body_sections, prepare_scan, tape_lengths
 
 from .output import atomic_write, write_json, write_text
 
@@ -36,6 +36,7 @@ class SectionsResult:
         fr = self.scan.frame
         # 0.1 micrometre in either frame
         dec_scan = int(np.clip(round(LENGTH_DECIMALS + np.log10(fr.scale)), 4, 12))
+        tape_lengths([c.curve for c in self.curves])  # every section's hull in one call
         out = []
         for c in self.curves:
             d = c.to_dict()
@@ -90,6 +91,7 @@ def sections_of(result) -> SectionsResult:
 def sections_csv(result: SectionsResult) -> str:
     """One row per torso section: height, girth, tape girth, bridged flag."""
     rows = ["height_mm,girth_mm,tape_girth_mm,bridged,noise_mm"]
+    tape_lengths([c.curve for c in result.curves])
     for c in result.curves:
         rows.append(f"{c.plane.origin[2]:.2f},{c.girth:.2f},{c.tape_girth:.2f},{int(c.bridged)},{c.curve.noise:.3f}")
     return "\n".join(rows) + "\n"

@@ -7,7 +7,7 @@ Rhino, and CAD documents written as STEP, IGES or .3dm (:mod:`.exchange`).
 """
 
 from .cleaning import CleaningParams, CleaningReport
-from .curves import ClosedCurve, OpenCurve
+from .curves import ClosedCurve, OpenCurve, tape_lengths
 from .holes import count_holes, fill_small_holes
 from .stamp import source_date, stamp_time, step_timestamp
 from .exchange.writers import stable_step_ids, write_step_shapes
@@ -71,5 +71,5 @@ __all__ = [
     "to_occ_curve", "to_occ_edge", "BSplineSurface", "SurfaceParams", "loft", "surface_between",
     "to_build123d_face", "to_cadquery", "to_occ_face", "to_occ_surface",
     "ReconstructParams", "mesh_from_cloud", "ScanblockError", "CadCurve", "CadDocument", "CadMesh",
-    "CadPoint", "CadSurface", "WRITERS", "write_cad",
+    "CadPoint", "CadSurface", "WRITERS", "write_cad", "tape_lengths",
 ]

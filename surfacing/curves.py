@@ -18,7 +18,7 @@ from scipy.optimize import brentq
 
 from .fitting import FitParams, fit_open, periodic_coefficients, periodic_knots
 from .periodic import PeriodicFit, fit_periodic, fit_periodic_many
-from .hull import hull_perimeter
+from .hull import hull_perimeters
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 #: The tape girth is the hull of the curve sampled at this many points at least...
@@ -276,7 +276,10 @@ class ClosedCurve(_CurveBase):
     @cached_property
     def tape_length(self) -> float:
         """Girth as a tape measure takes it: the perimeter of the convex hull."""
-        return hull_perimeter(self.sample(max(TAPE_MIN_SAMPLES, TAPE_SAMPLES_PER_CTRL * len(self.ctrl)))[:, :2])
+        return float(tape_lengths([self])[0])
+
+    def _tape_samples(self) -> np.ndarray:
+        return self.sample(max(TAPE_MIN_SAMPLES, TAPE_SAMPLES_PER_CTRL * len(self.ctrl)))[:, :2]
 
 
 @dataclass(frozen=True, eq=False)
@@ -303,3 +306,13 @@ class OpenCurve(_CurveBase):
     @cached_property
     def spline(self) -> BSpline:
         return BSpline(np.asarray(self.knots, dtype=float), np.asarray(self.ctrl, dtype=float), 3)
+
+
+def tape_lengths(curves: list[ClosedCurve]) -> np.ndarray:
+    """(n,) the tape girths (:attr:`ClosedCurve.tape_length`) of many curves, their
+    hulls taken in one call; each is kept on its curve as its tape length."""
+    todo = [c for c in curves if "tape_length" not in c.__dict__]
+    for c, v in zip(todo, hull_perimeters([c._tape_samples() for c in todo])):
+        c.__dict__["tape_length"] = float(v)  # where functools.cached_property keeps it
+    return np.array([c.__dict__["tape_length"] for c in curves])
+

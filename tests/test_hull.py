@@ -1,11 +1,10 @@
-"""The ordered-loop convex hull (surfacing.hull) against Qhull and analytic perimeters."""
+"""Hull perimeters (surfacing.hull, GEOS through shapely) against Qhull and analytic perimeters."""
 
 import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-import surfacing.hull as hull
-from surfacing.hull import hull_perimeter
+from surfacing.hull import hull_perimeter, hull_perimeters
 
 
 def _qhull(p: np.ndarray) -> float:
@@ -26,13 +25,10 @@ def test_circle_is_its_own_hull():
 
 
 @pytest.mark.parametrize("lobes,depth", [(2, 0.15), (3, 0.3), (5, 0.1), (7, 0.05), (12, 0.02)])
-def test_dented_loops_match_qhull(lobes, depth, monkeypatch):
+def test_dented_loops_match_qhull(lobes, depth):
     p = _loop(4096, lambda t: 150.0 * (1.0 - depth * np.cos(lobes * t) ** 2))
-    real = hull._qhull_perimeter
-    monkeypatch.setattr(hull, "_qhull_perimeter", lambda q: pytest.fail("fell back to Qhull") or real(q))
     assert hull_perimeter(p) == pytest.approx(_qhull(p), rel=1e-12, abs=1e-9)
     assert hull_perimeter(p[::-1]) == pytest.approx(_qhull(p), rel=1e-12, abs=1e-9)
-    monkeypatch.setattr(hull, "_qhull_perimeter", real)
     assert hull_perimeter(p) < np.linalg.norm(p - np.roll(p, -1, axis=0), axis=1).sum()
 
 
@@ -50,18 +46,36 @@ def test_random_section_like_loops_match_qhull():
         assert hull_perimeter(p) == pytest.approx(_qhull(p), rel=1e-12, abs=1e-9)
 
 
-def test_a_loop_that_crosses_itself_gets_qhulls_answer(monkeypatch):
+def test_a_loop_that_crosses_itself_gets_qhulls_answer():
     t = np.arange(4096) / 4096 * 2 * np.pi
     p = np.column_stack([150.0 * np.sin(t), 80.0 * np.sin(2 * t)])  # a figure eight
-    calls = []
-    real = hull._qhull_perimeter
-    monkeypatch.setattr(hull, "_qhull_perimeter", lambda q: calls.append(1) or real(q))
     assert hull_perimeter(p) == pytest.approx(_qhull(p), rel=1e-12)
-    assert calls
 
 
-def test_short_or_uneven_loops_fall_back():
-    p = _loop(100, lambda t: 100.0 + 10.0 * np.cos(3 * t))
-    assert hull_perimeter(p) == pytest.approx(_qhull(p), rel=1e-12)
-    p = _loop(4097, lambda t: 100.0 + 10.0 * np.cos(3 * t))
-    assert hull_perimeter(p) == pytest.approx(_qhull(p), rel=1e-12)
+def test_many_at_once_equal_one_by_one_whatever_their_sizes():
+    rng = np.random.default_rng(11)
+    loops = [_loop(int(n), lambda t, a=rng.uniform(0, 0.2): 120.0 * (1 + a * np.cos(3 * t)))
+             for n in rng.choice([100, 4096, 4097, 5000], size=12)]
+    together = hull_perimeters(loops)
+    assert together.shape == (12,)
+    assert together.tolist() == [hull_perimeter(p) for p in loops]
+    assert together == pytest.approx([_qhull(p) for p in loops], rel=1e-12)
+
+
+def test_degenerate_point_sets():
+    seg = np.column_stack([np.linspace(0.0, 30.0, 7), np.linspace(0.0, 40.0, 7)])
+    assert hull_perimeter(seg) == pytest.approx(100.0)  # a segment 50 long, both ways
+    assert hull_perimeter(np.array([[3.0, 4.0]])) == 0.0
+    assert hull_perimeters([]).shape == (0,)
+
+
+def test_tape_lengths_of_many_curves_are_each_curves_own():
+    from surfacing import ClosedCurve, tape_lengths
+
+    rng = np.random.default_rng(4)
+    curves = [ClosedCurve.fit(_loop(300, lambda t, a=a: 150.0 * (1 - a * np.cos(2 * t) ** 2)))
+              for a in rng.uniform(0.0, 0.3, 5)]
+    alone = [ClosedCurve(ctrl=c.ctrl).tape_length for c in curves]
+    assert tape_lengths(curves).tolist() == alone
+    assert [c.tape_length for c in curves] == alone  # kept on each curve
+    assert all(t <= c.length + 1e-9 for t, c in zip(alone, curves))
