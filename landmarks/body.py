@@ -122,6 +122,13 @@ class Body:
         t = sec.torso
         return None if t is None else self.fit_loop(plane, t.points)
 
+    def curves(self, planes: list[Plane], z_lo: float, z_hi: float, centre=None,
+               radius: float | None = None) -> list[SectionCurve | None]:
+        """:meth:`curve` of each plane through one region, the loops fitted together."""
+        loops = [(pl, self.section(pl, z_lo, z_hi, centre, radius).torso) for pl in planes]
+        fits = iter(ClosedCurve.fit_many([t.points for _, t in loops if t is not None], self.fit_params))
+        return [None if t is None else SectionCurve(pl, next(fits), "torso") for pl, t in loops]
+
 
 def run_order(sel: np.ndarray) -> np.ndarray:
     """Indices of the selected samples of a closed curve, in order along it

@@ -168,8 +168,8 @@ def minimum_girth(body: Body, p: NeckParams) -> MinimumGirth | None:
     # only the neck matters: a cylinder about the section's centre
     reach = p.region_radius_factor * c0.girth / (2.0 * np.pi)
     z_lo, z_hi = z0 - reach * np.tan(np.radians(p.tilt_max_deg)) - p.tilt_region_margin_mm, z0 + reach
-    for a in np.arange(p.tilt_step_deg, p.tilt_max_deg + 1e-9, p.tilt_step_deg):
-        c = body.curve(Plane.tilted(cen, float(a)), z_lo, z_hi, cen, reach)
+    angles = [float(a) for a in np.arange(p.tilt_step_deg, p.tilt_max_deg + 1e-9, p.tilt_step_deg)]
+    for a, c in zip(angles, body.curves([Plane.tilted(cen, a) for a in angles], z_lo, z_hi, cen, reach)):
         if c is not None and best_g > c.girth > p.min_tilted_fraction * c0.girth:
             best, best_g, best_a = c, c.girth, float(a)
     return MinimumGirth(i0, c0, cen, best, float(best_g), best_a)
