@@ -91,7 +91,7 @@ def sections_of(result) -> SectionsResult:
 def sections_csv(result: SectionsResult) -> str:
     """One row per torso section: height, girth, tape girth, bridged flag."""
     rows = ["height_mm,girth_mm,tape_girth_mm,bridged,noise_mm"]
-    tape_lengths([c.curve for c in result.curves])
+    tape_lengths([c.curve for c in result.curves])  # every section's hull in one call
     for c in result.curves:
         rows.append(f"{c.plane.origin[2]:.2f},{c.girth:.2f},{c.tape_girth:.2f},{int(c.bridged)},{c.curve.noise:.3f}")
     return "\n".join(rows) + "\n"

@@ -279,6 +279,7 @@ class ClosedCurve(_CurveBase):
         return float(tape_lengths([self])[0])
 
     def _tape_samples(self) -> np.ndarray:
+        """(n, 2) the samples whose hull is the tape girth."""
         return self.sample(max(TAPE_MIN_SAMPLES, TAPE_SAMPLES_PER_CTRL * len(self.ctrl)))[:, :2]
 
 
@@ -315,4 +316,3 @@ def tape_lengths(curves: list[ClosedCurve]) -> np.ndarray:
     for c, v in zip(todo, hull_perimeters([c._tape_samples() for c in todo])):
         c.__dict__["tape_length"] = float(v)  # where functools.cached_property keeps it
     return np.array([c.__dict__["tape_length"] for c in curves])
-

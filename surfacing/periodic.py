@@ -5,7 +5,7 @@ circulant and solved exactly with the FFT (:mod:`surfacing.fitting` explains
 the penalty and how its weight follows from the noise).  Loops that share a
 knot count are fitted together: the solves, the pilot curves and the
 projections onto them run on stacked arrays, which is what makes a stack of
-hundreds of sections cheap; each loop's answer is the one it would get alone.
+hundreds of sections cheap; each loop gets the fit it gets alone (to rounding).
 """
 
 from __future__ import annotations
