@@ -12,11 +12,11 @@ from .drawing import to_svg, write_pdf, write_pdf_tiled
 from .dxf import AAMA_LAYERS, write_aama, write_plain
 from .geometry import Path, Segment
 from .layout import laid_out
-from .measurement_files import to_freesewing, to_seamly2d
+from .measurement_files import to_freesewing, to_seamly2d, to_valentina
 from .part import Dart, Notch, Part
 from .step import write_block_step
 
 __all__ = ["AAMA_LAYERS", "REQUIRED", "Block", "BlockError", "BlockOptions", "Dart", "Notch", "Part", "Path",
-           "Segment", "draft_block", "laid_out", "to_freesewing", "to_seamly2d", "to_svg", "write_aama", "write_pdf", "write_pdf_tiled",
+           "Segment", "draft_block", "laid_out", "to_freesewing", "to_seamly2d", "to_valentina", "to_svg", "write_aama", "write_pdf", "write_pdf_tiled",
            "write_block_step", "write_plain"]
 

@@ -1,8 +1,9 @@
 """Measurement files for pattern software: Seamly2D individual measurements
-(``.smis``, format 0.3.4, read by Seamly2D and Valentina as ``.vit`` too) and
-FreeSewing measurement sets (JSON, mm; ``shoulderSlope`` in degrees).
+(``.smis``, format 0.3.4), Valentina individual measurements (``.vit``, format
+0.3.3: the same elements under another root; Valentina 0.7 refuses ``.smis``)
+and FreeSewing measurement sets (JSON, mm; ``shoulderSlope`` in degrees).
 
-Both take a plain ``{id: value}`` mapping and a catalogue that names each ID
+All take a plain ``{id: value}`` mapping and a catalogue that names each ID
 in Seamly2D's and FreeSewing's vocabularies (:data:`landmarks.CATALOGUE`
 fits), so they know nothing of scans.
 """
@@ -23,7 +24,9 @@ class MeasurementNames(Protocol):
 
 #: Seamly2D individual measurement format version written.
 SEAMLY2D_FORMAT = "0.3.4"
-#: Seamly2D's code for "no pattern-making system".
+#: Valentina individual measurement format version written.
+VALENTINA_FORMAT = "0.3.3"
+#: Seamly2D's (and Valentina's) code for "no pattern-making system".
 SEAMLY2D_NO_SYSTEM = "998"
 
 
@@ -42,10 +45,24 @@ def to_seamly2d(values: Mapping[str, float | None], catalogue: Mapping[str, Meas
     Returns:
         The file's text; missing measurements are left out.
     """
+    return _individual("smis", SEAMLY2D_FORMAT, values, catalogue, source, given_name, family_name, gender)
+
+
+def to_valentina(values: Mapping[str, float | None], catalogue: Mapping[str, MeasurementNames], source: str = "",
+                 given_name: str = "", family_name: str = "", gender: str = "female") -> str:
+    """The measurements with a Seamly2D name as a Valentina individual
+    measurement file (``.vit``, XML text, millimetres); arguments as for
+    :func:`to_seamly2d` (Valentina knows the same names)."""
+    return _individual("vit", VALENTINA_FORMAT, values, catalogue, source, given_name, family_name, gender)
+
+
+def _individual(tag: str, version: str, values: Mapping[str, float | None],
+                catalogue: Mapping[str, MeasurementNames], source: str, given_name: str, family_name: str,
+                gender: str) -> str:
     if gender not in ("female", "male", "unknown"):
         raise ValueError(f"gender must be female, male or unknown, not {gender!r}")
-    root = ET.Element("smis")
-    ET.SubElement(root, "version").text = SEAMLY2D_FORMAT
+    root = ET.Element(tag)
+    ET.SubElement(root, "version").text = version
     ET.SubElement(root, "read-only").text = "false"
     ET.SubElement(root, "notes").text = f"Measured by scanblock from {source}"
     ET.SubElement(root, "unit").text = "mm"

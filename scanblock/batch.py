@@ -4,7 +4,7 @@ stops the batch.
 
 For each scan ``NAME`` the folder ``OUT/NAME/`` receives ``landmarks.json``,
 ``measurements.json`` (written last: its presence marks the scan done, and a
-rerun with the same options, ``batch_options.json``, skips it), ``measurements.csv``, ``NAME.smis`` (Seamly2D) and
+rerun with the same options, ``batch_options.json``, skips it), ``measurements.csv``, ``NAME.smis`` (Seamly2D), ``NAME.vit`` (Valentina) and
 ``freesewing.json`` and the bodice block (``block.json``, DXF and SVG by
 default).  ``OUT/measurements.csv`` aggregates every scan's
 measurements, shape factors and groups; ``OUT/summary.json`` lists each
@@ -35,7 +35,7 @@ from landmarks import CATALOGUE
 from patterns import BlockError, BlockOptions, draft_block
 from surfacing import ParameterError, ScanblockError
 
-from .files import freesewing_set, seamly2d_text, write_block_files
+from .files import freesewing_set, seamly2d_text, valentina_text, write_block_files
 from .output import atomic_write, write_json, write_text
 from .run import run_measure
 
@@ -64,7 +64,7 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
 
     Returns:
         ``{"source", "status": "ok" | "error", "error", "seconds", "landmarks",
-        "measurements", "seamly2d", "freesewing"}``.
+        "measurements", "seamly2d", "valentina", "freesewing"}``.
     """
     t0 = time.perf_counter()
     try:
@@ -74,7 +74,7 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
             files, warn = _block_files(ms, Path(path).stem, options.block_formats)
         return {"source": str(path), "status": "ok", "error": "", "seconds": time.perf_counter() - t0,
                 "landmarks": res.to_dict(), "measurements": ms.to_dict(), "measurements_csv": ms.to_csv(),
-                "seamly2d": seamly2d_text(ms), "freesewing": freesewing_set(ms), "block_files": files,
+                "seamly2d": seamly2d_text(ms), "valentina": valentina_text(ms), "freesewing": freesewing_set(ms), "block_files": files,
                 "warnings": warn}
     except Exception as exc:  # noqa: BLE001 -- one bad scan must never stop the batch
         msg = " ".join(str(exc).split()) if isinstance(exc, ScanblockError) else f"{type(exc).__name__}: {exc}"
@@ -193,6 +193,7 @@ def _write_scan(folder: Path, r: dict, stamp: dict) -> None:
     write_json(folder / "landmarks.json", r["landmarks"])
     write_text(folder / "measurements.csv", r["measurements_csv"])
     write_text(folder / f"{name}.smis", r["seamly2d"])
+    write_text(folder / f"{name}.vit", r["valentina"])
     write_json(folder / "freesewing.json", r["freesewing"])
     for fname, data in r.get("block_files", {}).items():
         atomic_write(folder / fname, lambda tmp, data=data: Path(tmp).write_bytes(data))

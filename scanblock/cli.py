@@ -142,7 +142,8 @@ def _parser() -> argparse.ArgumentParser:
     _add_landmark_options(p)
     p.add_argument("--json", help="write the measurement JSON here (landmarks included); default: print it")
     p.add_argument("--csv", help="write one CSV row per measurement here")
-    p.add_argument("--seamly2d", metavar="SMIS", help="write a Seamly2D individual measurement file (.smis/.vit)")
+    p.add_argument("--seamly2d", metavar="SMIS", help="write a Seamly2D individual measurement file (.smis)")
+    p.add_argument("--valentina", metavar="VIT", help="write a Valentina individual measurement file (.vit)")
     p.add_argument("--freesewing", metavar="JSON", help="write a FreeSewing measurement set (JSON, mm)")
 
     p = sub.add_parser("batch", help="landmarks and measurements of many scans, in parallel, resumable",

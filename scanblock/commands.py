@@ -111,7 +111,7 @@ def _cmd_export(args) -> int:
 def _cmd_measure(args) -> int:
     import json
 
-    from .files import freesewing_set, seamly2d_text
+    from .files import freesewing_set, seamly2d_text, valentina_text
     from .output import write_json, write_text
     from .run import run_measure
 
@@ -121,6 +121,7 @@ def _cmd_measure(args) -> int:
     data["landmarks"] = res.to_dict()
     outputs = [(args.json, lambda f: write_json(f, data)), (args.csv, lambda f: write_text(f, ms.to_csv())),
                (args.seamly2d, lambda f: write_text(f, seamly2d_text(ms))),
+               (args.valentina, lambda f: write_text(f, valentina_text(ms))),
                (args.freesewing, lambda f: write_json(f, freesewing_set(ms)))]
     if not any(f for f, _ in outputs):
         print(json.dumps(data, indent=1))

@@ -16,6 +16,7 @@ from patterns import (
     Block,
     to_freesewing,
     to_seamly2d,
+    to_valentina,
     to_svg,
     write_aama,
     write_block_step,
@@ -120,17 +121,25 @@ def seamly2d_text(ms: MeasurementSet) -> str:
     return to_seamly2d(ms.flat(), CATALOGUE, ms.source)
 
 
+def valentina_text(ms: MeasurementSet) -> str:
+    """The measurements as a Valentina individual measurement file (text)."""
+    return to_valentina(ms.flat(), CATALOGUE, ms.source)
+
+
 def freesewing_set(ms: MeasurementSet) -> dict:
     """The measurements as a FreeSewing measurement set (JSON-ready)."""
     return to_freesewing(ms.flat(), CATALOGUE, ms.source)
 
 
 def write_measurement_files(ms: MeasurementSet, out: str | os.PathLike, subject: str) -> list[Path]:
-    """measurements.json, measurements.csv, SUBJECT.smis and freesewing.json in ``out``."""
+    """measurements.json, measurements.csv, SUBJECT.smis (Seamly2D), SUBJECT.vit
+    (Valentina) and freesewing.json in ``out``."""
     d = Path(out)
-    files = [d / "measurements.json", d / "measurements.csv", d / f"{subject}.smis", d / "freesewing.json"]
+    files = [d / "measurements.json", d / "measurements.csv", d / f"{subject}.smis", d / f"{subject}.vit",
+             d / "freesewing.json"]
     write_json(files[0], ms.to_dict())
     write_text(files[1], ms.to_csv())
     write_text(files[2], seamly2d_text(ms))
-    write_json(files[3], freesewing_set(ms))
+    write_text(files[3], valentina_text(ms))
+    write_json(files[4], freesewing_set(ms))
     return files

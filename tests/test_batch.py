@@ -48,6 +48,7 @@ def test_bad_scans_are_listed_and_the_rest_is_done(serial, sample_paths):
         assert float(row["bust_girth"]) == pytest.approx(m["measurements"]["bust_girth"]["value"], abs=1e-3)
         assert row["group_bmi"] == m["groups"]["bmi"]
         assert (out / p.stem / f"{p.stem}.smis").read_text().startswith("<?xml")
+        assert "<vit>" in (out / p.stem / f"{p.stem}.vit").read_text()
     summary = json.loads((out / "summary.json").read_text())
     assert summary["counts"] == {"ok": 3, "skipped": 0, "error": 2}
 

@@ -375,7 +375,8 @@ def test_cli_block_from_measurements_and_run(tmp_path, average_path):
     run = subprocess.run([sys.executable, "-m", "scanblock.cli", "run", str(average_path), "--out", str(tmp_path / "r"),
                           "--no-picture"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
-    for name in ("landmarks.json", "measurements.json", "female_average.smis", "freesewing.json", "block_aama.dxf",
+    for name in ("landmarks.json", "measurements.json", "female_average.smis", "female_average.vit", "freesewing.json",
+                 "block_aama.dxf",
                  "block.dxf", "block.step", "block.svg", "block.pdf", "block_a4.pdf", "block.json"):
         assert (tmp_path / "r" / name).is_file(), name
     for name in ("block.pdf", "block_a4.pdf"):

@@ -136,9 +136,10 @@ def test_cli_landmarks(tmp_path, average_path):
 
 
 def test_cli_measure_writes_every_file(tmp_path, average_path):
-    out = {k: tmp_path / f"m.{k}" for k in ("json", "csv", "smis", "fs")}
+    out = {k: tmp_path / f"m.{k}" for k in ("json", "csv", "smis", "vit", "fs")}
     cmd = [sys.executable, "-m", "scanblock.cli", "measure", str(average_path), "--json", str(out["json"]),
-           "--csv", str(out["csv"]), "--seamly2d", str(out["smis"]), "--freesewing", str(out["fs"])]
+           "--csv", str(out["csv"]), "--seamly2d", str(out["smis"]), "--valentina", str(out["vit"]),
+           "--freesewing", str(out["fs"])]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     data = json.loads(out["json"].read_text())
@@ -147,6 +148,8 @@ def test_cli_measure_writes_every_file(tmp_path, average_path):
     assert data["measurements"]["bust_girth"]["kind"] == "large_girth"
     rows = out["csv"].read_text().splitlines()
     assert rows[0].startswith("id,value") and len(rows) == len(CATALOGUE) + 1
+    assert out["smis"].read_text().count("<m ") == out["vit"].read_text().count("<m ") > 20
+    assert "<vit>" in out["vit"].read_text() and "<smis>" in out["smis"].read_text()
     fs = json.loads(out["fs"].read_text())
     assert fs["measurements"]["chest"] == pytest.approx(data["measurements"]["bust_girth"]["value"], abs=0.05)
     p = subprocess.run([sys.executable, "-m", "scanblock.cli", "measure", str(tmp_path / "nope.ply"),

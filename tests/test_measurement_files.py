@@ -34,3 +34,40 @@ def test_freesewing_set_has_the_bella_measurements(measured):
     assert fs["measurements"]["shoulderSlope"] == pytest.approx(measured["female_thin"][1].value("shoulder_slope"),
                                                                 abs=0.05)
     assert all(isinstance(v, float) for v in fs["measurements"].values())
+
+
+def _tape(path, tmp_path):
+    """valentina-tape --test PATH (opens the file without a window): (exit code, output)."""
+    import os
+    import shutil
+    import subprocess
+
+    if not (shutil.which("valentina-tape") and shutil.which("xvfb-run")):
+        pytest.skip("Valentina (valentina-tape) and xvfb-run are needed: apt-get install valentina xvfb")
+    env = dict(os.environ, XDG_RUNTIME_DIR=str(tmp_path), HOME=str(tmp_path))
+    p = subprocess.run(["xvfb-run", "-a", "valentina-tape", "--test", str(path)], capture_output=True, text=True,
+                       timeout=120, env=env)
+    return p.returncode, p.stdout + p.stderr
+
+
+def test_valentina_opens_the_vit_it_refuses_as_smis(measured, tmp_path):
+    from lxml import etree
+
+    from patterns import to_valentina
+
+    _, ms = measured["female_average"]
+    vit, smis = tmp_path / "a.vit", tmp_path / "a.smis"
+    vit.write_text(to_valentina(ms.flat(), CATALOGUE, ms.source))
+    smis.write_text(to_seamly2d(ms.flat(), CATALOGUE, ms.source))
+    a, b = etree.parse(str(vit)).getroot(), etree.parse(str(smis)).getroot()
+    assert (a.tag, a.findtext("version"), b.tag) == ("vit", "0.3.3", "smis")
+    same = [(m.get("name"), m.get("value")) for m in a.find("body-measurements")]
+    assert same == [(m.get("name"), m.get("value")) for m in b.find("body-measurements")] and len(same) > 20
+    rc, out = _tape(vit, tmp_path)
+    assert rc == 0, out
+    rc, out = _tape(smis, tmp_path)  # the real program's verdict on the .smis, which is why the .vit exists
+    assert rc != 0 and "unknown format" in out, out
+    bad = tmp_path / "bad.vit"  # and it does check the names: an unknown one is refused
+    bad.write_text(vit.read_text().replace('name="bust_circ"', 'name="no_such_measurement"'))
+    rc, out = _tape(bad, tmp_path)
+    assert rc != 0 and "invalid known measurement" in out, out
