@@ -1,9 +1,12 @@
-"""Run a script in FreeCAD's console (``freecadcmd``), the CAD program many of
-scanblock's users open STEP files in: each test reads back what it claims."""
+"""The real programs scanblock's users open its files in, run from the tests:
+a script in FreeCAD's console (``freecadcmd``) for STEP files, Valentina's
+measurement editor (``valentina-tape``) for measurement files; each test reads
+back what it claims."""
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import textwrap
@@ -32,3 +35,17 @@ def run_freecad(body: str, tmp_path: Path, timeout: int = 300) -> dict:
                        timeout=timeout)
     assert result.is_file(), p.stdout[-2000:] + p.stderr[-2000:]
     return json.loads(result.read_text())
+
+
+def run_valentina_tape(path: Path, tmp_path: Path, timeout: int = 120) -> tuple[int, str]:
+    """Open a measurement file in Valentina's ``valentina-tape --test`` (no window,
+    under xvfb-run): (exit code, its output); 0 means it opened the file."""
+    exe, xvfb = shutil.which("valentina-tape"), shutil.which("xvfb-run")
+    if exe is None or xvfb is None:
+        pytest.fail("Valentina's valentina-tape and xvfb-run are needed: tests/setup.sh installs Debian's "
+                    "valentina and xvfb")
+    env = dict(os.environ, XDG_RUNTIME_DIR=str(tmp_path), HOME=str(tmp_path))
+    p = subprocess.run([xvfb, "-a", exe, "--test", str(path)], capture_output=True, text=True, timeout=timeout,
+                       env=env)
+    return p.returncode, p.stdout + p.stderr
+

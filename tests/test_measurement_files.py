@@ -3,6 +3,7 @@ back by an XML parser, and the FreeSewing set holding Bella's measurements."""
 
 import pytest
 
+from clients import run_valentina_tape
 from landmarks import CATALOGUE
 from patterns import to_seamly2d
 from scanblock.files import freesewing_set as to_freesewing
@@ -36,20 +37,6 @@ def test_freesewing_set_has_the_bella_measurements(measured):
     assert all(isinstance(v, float) for v in fs["measurements"].values())
 
 
-def _tape(path, tmp_path):
-    """valentina-tape --test PATH (opens the file without a window): (exit code, output)."""
-    import os
-    import shutil
-    import subprocess
-
-    if not (shutil.which("valentina-tape") and shutil.which("xvfb-run")):
-        pytest.skip("Valentina (valentina-tape) and xvfb-run are needed: apt-get install valentina xvfb")
-    env = dict(os.environ, XDG_RUNTIME_DIR=str(tmp_path), HOME=str(tmp_path))
-    p = subprocess.run(["xvfb-run", "-a", "valentina-tape", "--test", str(path)], capture_output=True, text=True,
-                       timeout=120, env=env)
-    return p.returncode, p.stdout + p.stderr
-
-
 def test_valentina_opens_the_vit_it_refuses_as_smis(measured, tmp_path):
     from lxml import etree
 
@@ -63,11 +50,11 @@ def test_valentina_opens_the_vit_it_refuses_as_smis(measured, tmp_path):
     assert (a.tag, a.findtext("version"), b.tag) == ("vit", "0.3.3", "smis")
     same = [(m.get("name"), m.get("value")) for m in a.find("body-measurements")]
     assert same == [(m.get("name"), m.get("value")) for m in b.find("body-measurements")] and len(same) > 20
-    rc, out = _tape(vit, tmp_path)
+    rc, out = run_valentina_tape(vit, tmp_path)
     assert rc == 0, out
-    rc, out = _tape(smis, tmp_path)  # the real program's verdict on the .smis, which is why the .vit exists
+    rc, out = run_valentina_tape(smis, tmp_path)  # the .smis: refused, which is why the .vit exists
     assert rc != 0 and "unknown format" in out, out
     bad = tmp_path / "bad.vit"  # and it does check the names: an unknown one is refused
     bad.write_text(vit.read_text().replace('name="bust_circ"', 'name="no_such_measurement"'))
-    rc, out = _tape(bad, tmp_path)
+    rc, out = run_valentina_tape(bad, tmp_path)
     assert rc != 0 and "invalid known measurement" in out, out
