@@ -17,6 +17,7 @@ from surfacing import (
     Section,
     SectionCurve,
     SectionParams,
+    fit_sections,
     horizontal_sections,
     plane_section,
 )
@@ -68,19 +69,15 @@ class Body:
 
     def torso(self, i: int) -> SectionCurve | None:
         """The fitted torso curve of stack plane ``i`` (cached)."""
-        if i not in self._curves:
-            self._curves[i] = self.stack[i].fit("torso", self.fit_params)
-        return self._curves[i]
+        return self.torsos([i])[0]
 
     def torsos(self, indices) -> list[SectionCurve | None]:
         """The fitted torso curves of stack planes ``indices`` (cached; those not
         fitted yet are fitted together, which is faster than one by one)."""
         idx = list(indices)
-        todo = [i for i in dict.fromkeys(idx) if i not in self._curves and self.stack[i].torso is not None]
-        fits = ClosedCurve.fit_many([self.stack[i].torso.points for i in todo], self.fit_params)
-        for i, f in zip(todo, fits):
-            self._curves[i] = SectionCurve(self.stack[i].plane, f, "torso", self.stack[i].torso.bridged)
-        return [self.torso(i) for i in idx]
+        todo = [i for i in dict.fromkeys(idx) if i not in self._curves]
+        self._curves.update(zip(todo, fit_sections([self.stack[i] for i in todo], "torso", self.fit_params)))
+        return [self._curves[i] for i in idx]
 
     def fit_loop(self, plane: Plane, points: np.ndarray, label: str = "torso") -> SectionCurve:
         """Fit a loop's points as a section curve in ``plane``."""
@@ -118,13 +115,12 @@ class Body:
     def curve(self, plane: Plane, z_lo: float, z_hi: float, centre=None,
               radius: float | None = None) -> SectionCurve | None:
         """The fitted loop around the plane's origin (None if there is none)."""
-        sec = self.section(plane, z_lo, z_hi, centre, radius)
-        t = sec.torso
-        return None if t is None else self.fit_loop(plane, t.points)
+        return self.curves([plane], z_lo, z_hi, centre, radius)[0]
 
     def curves(self, planes: list[Plane], z_lo: float, z_hi: float, centre=None,
                radius: float | None = None) -> list[SectionCurve | None]:
-        """:meth:`curve` of each plane through one region, the loops fitted together."""
+        """The fitted loop around each plane's origin (None where there is none), the
+        planes cut through one region and their loops fitted together."""
         loops = [(pl, self.section(pl, z_lo, z_hi, centre, radius).torso) for pl in planes]
         fits = iter(ClosedCurve.fit_many([t.points for _, t in loops if t is not None], self.fit_params))
         return [None if t is None else SectionCurve(pl, next(fits), "torso") for pl, t in loops]

@@ -266,13 +266,14 @@ def _fit_group(loops: list[_Loop], params: FitParams) -> list[PeriodicFit]:
     samp = np.array([lp.samp for lp in loops])
     frac = np.array([lp.frac for lp in loops])
     sigma = np.array([lp.sigma for lp in loops])
-    n_raw = np.array([len(lp.pts) for lp in loops], dtype=float)
+    counts = np.array([len(lp.pts) for lp in loops])
+    n_raw = counts.astype(float)
     c, lam = _solve(samp, frac, k, r, sigma, n_raw, params, components=2 * params.pilot_smoothing if passes else 2)
-    if passes:
-        pts = np.vstack([lp.pts for lp in loops])
-        loop = np.repeat(np.arange(len(loops)), [len(lp.pts) for lp in loops])
-        guess = np.concatenate([lp.u_raw for lp in loops])
-        starts = np.concatenate([[0], np.cumsum([len(lp.pts) for lp in loops])])
+    # every loop's raw points stacked, with the loop each belongs to
+    pts = np.vstack([lp.pts for lp in loops])
+    loop = np.repeat(np.arange(len(loops)), counts)
+    guess = np.concatenate([lp.u_raw for lp in loops])
+    starts = np.concatenate([[0], np.cumsum(counts)])
     for _ in range(passes):
         nd = 2 * m
         dense = _apply_basis(c, k, 2 * r)  # (G, nd, 2): the pilot curves at nd uniform parameters

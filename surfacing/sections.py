@@ -165,10 +165,18 @@ class Section:
 
     def fit(self, label: str = "torso", params: FitParams = FitParams()) -> SectionCurve | None:
         """Fit the loop with the given label as a periodic B-spline."""
-        for lp in self.loops:
-            if lp.label == label:
-                return SectionCurve(self.plane, ClosedCurve.fit(lp.points, params), label, lp.bridged)
-        return None
+        return fit_sections([self], label, params)[0]
+
+
+def fit_sections(sections: list[Section], label: str = "torso",
+                 params: FitParams = FitParams()) -> list[SectionCurve | None]:
+    """Each section's loop labelled ``label`` fitted as a periodic B-spline (None
+    where a section has none); the loops are fitted together, which is faster
+    than one by one."""
+    loops = [next((lp for lp in s.loops if lp.label == label), None) for s in sections]
+    fits = iter(ClosedCurve.fit_many([lp.points for lp in loops if lp is not None], params))
+    return [None if lp is None else SectionCurve(s.plane, next(fits), label, lp.bridged)
+            for s, lp in zip(sections, loops)]
 
 
 def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -> list[Loop]:
@@ -351,6 +359,4 @@ def body_sections(scan: Scan, params: SectionParams = SectionParams(),
     secs = horizontal_sections(scan, scan.crotch_height + params.spacing_mm, scan.stature - 0.5, params)
     if fit is None:
         return secs, []
-    have = [s for s in secs if s.torso is not None]
-    fits = ClosedCurve.fit_many([s.torso.points for s in have], fit)  # together: faster than one by one
-    return secs, [SectionCurve(s.plane, f, "torso", s.torso.bridged) for s, f in zip(have, fits)]
+    return secs, [c for c in fit_sections(secs, "torso", fit) if c is not None]
