@@ -103,6 +103,7 @@ def decimate(path: str, target: int) -> list[tuple[str, float, int]]:
         s = pyfqmr.Simplify()
         s.setMesh(v, f)
         t = time.perf_counter()
+        # its target counts triangles (about twice the vertices); 7 is its default aggressiveness
         s.simplify_mesh(target_count=2 * target, aggressiveness=7, preserve_border=True, verbose=False)
         out.append(("pyfqmr", time.perf_counter() - t, len(s.getMesh()[0])))
     except ImportError:

@@ -24,6 +24,9 @@ PICTURE_MARGINS = {"left": 0.01, "right": 0.99, "bottom": 0.01, "top": 0.95, "ws
 #: one batch per level from the far side to the near (a marker batch draws ~3x
 #: faster than a scatter whose every point has its own colour).
 DEPTH_LEVELS = 32
+#: Diameter (points) and opacity of each scan point in the views.
+VIEW_POINT_SIZE = 1.0
+VIEW_POINT_ALPHA = 0.7
 CURVE_COLOURS = {"neck_line": "tab:red", "neck_min_girth": "tab:pink", "armscye_left": "tab:green",
                  "armscye_right": "tab:green", "waistline": "tab:blue"}
 
@@ -64,8 +67,8 @@ def _draw_shaded(ax, q: np.ndarray, depth: np.ndarray, lo: float, hi: float) -> 
     for i in range(DEPTH_LEVELS):
         sel = order[bounds[i]:bounds[i + 1]]
         if len(sel):
-            ax.plot(q[sel, 0], q[sel, 1], linestyle="none", marker="o", markersize=1.0, markeredgewidth=0,
-                    color=grey((i + 0.5) / DEPTH_LEVELS), alpha=0.7)
+            ax.plot(q[sel, 0], q[sel, 1], linestyle="none", marker="o", markersize=VIEW_POINT_SIZE,
+                    markeredgewidth=0, color=grey((i + 0.5) / DEPTH_LEVELS), alpha=VIEW_POINT_ALPHA)
 
 
 def draw_view(ax, result, view: str, window=None, sections_every: int = 10, label_size: float = 6.0) -> None:
