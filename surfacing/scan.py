@@ -35,6 +35,12 @@ class ScanParams(Params):
             the first number of qualifying ones within the second distance
             above it (a noisy face on the belly, with the crotch in a scanner
             hole, does not).
+        crotch_notch_mm: below the crotch, where the thighs touch, a horizontal
+            section is notched at the mid-sagittal plane from the front and
+            the back by at least this together, mm (see :mod:`surfacing.crotch`).
+        crotch_contact_mm: the thighs touch above the lowest downward-facing
+            surface when the section this far above it is so notched, mm.
+        crotch_step_mm: the sections searched for that notch are this far apart, mm.
         crotch_fallback: crotch height as a fraction of stature when none is found.
         check_person: reject geometry that is not a standing person.
         reconstruct: how a point cloud is meshed before it is sectioned.
@@ -47,6 +53,9 @@ class ScanParams(Params):
     crotch_normal_z: float = param(0.5, ge=0.0, le=1.0)
     crotch_min_faces: int = param(5, ge=1, le=1000)
     crotch_cluster_mm: float = param(10.0, ge=0.0, le=200.0)
+    crotch_notch_mm: float = param(60.0, gt=0.0, le=500.0)
+    crotch_contact_mm: float = param(40.0, gt=0.0, le=300.0)
+    crotch_step_mm: float = param(2.0, gt=0.0, le=50.0)
     crotch_fallback: float = param(0.47, gt=0.0, lt=1.0)
     check_person: bool = param(True)
     reconstruct: ReconstructParams = nested(ReconstructParams)
@@ -100,57 +109,23 @@ class Scan:
         """Median distance between neighbouring points (mm): the scan's resolution."""
         return point_spacing(self.vertices)
 
-    @cached_property
+    @property
     def crotch_height(self) -> float:
-        """Height of the crotch, mm: the lowest downward-facing surface near the
-        mid-sagittal plane within ``crotch_range`` of stature (thighs that touch
-        face sideways there, so they are not taken for the crotch), at least
-        ``crotch_min_faces`` faces of it.  Point clouds, having no normals,
-        use the points whose neighbours lie in a horizontal plane."""
-        v = self.vertices
-        lo, hi = self.params.crotch_range
-        band = self.params.crotch_band_mm
-        if self.faces is not None:
-            f = self.faces
-            c = (v[f[:, 0]] + v[f[:, 1]] + v[f[:, 2]]) / 3.0
-            nrm = face_cross(v, f) if self.face_cross is None else self.face_cross
-            flat = nrm[:, 2] < -self.params.crotch_normal_z * np.linalg.norm(nrm, axis=1)
-        else:
-            c = v
-            flat = np.ones(len(v), dtype=bool)
-        z = c[:, 2]
-        sel = (np.abs(c[:, 0]) < band) & (z > lo * self.stature) & (z < hi * self.stature)
-        if self.faces is None and sel.any():
-            flat = np.zeros(len(v), dtype=bool)
-            flat[np.flatnonzero(sel)] = _horizontal_points(v, np.flatnonzero(sel),
-                                                           self.params.crotch_normal_z)
-        sel &= flat
-        zs = np.sort(z[sel])
-        # the number of qualifying faces from each one to crotch_cluster_mm above it
-        n = np.searchsorted(zs, zs + self.params.crotch_cluster_mm, side="right") - np.arange(len(zs))
-        ok = np.flatnonzero(n >= self.params.crotch_min_faces)
-        if not len(ok):
-            return self.params.crotch_fallback * self.stature
-        return float(zs[ok[0]])
+        """Height of the crotch, mm: the top of the gap between the legs
+        (:func:`surfacing.crotch.find_crotch`).  Where none is found,
+        ``crotch_fallback`` of stature (see :attr:`crotch_found`)."""
+        return self._crotch[0]
 
+    @property
+    def crotch_found(self) -> bool:
+        """True when the crotch surface was found (else :attr:`crotch_height` is a fallback)."""
+        return self._crotch[1]
 
-def _horizontal_points(points: np.ndarray, idx: np.ndarray, normal_z: float,
-                       radius: float = 12.0) -> np.ndarray:
-    """For the points ``idx`` of a cloud: is the surface there horizontal?  The
-    normal is the least-spread direction of the neighbours within ``radius``."""
-    from scipy.spatial import cKDTree
+    @cached_property
+    def _crotch(self) -> tuple[float, bool]:
+        from .crotch import find_crotch
 
-    zs = points[idx, 2]
-    near = points[(points[:, 2] > zs.min() - radius) & (points[:, 2] < zs.max() + radius)]
-    tree = cKDTree(near)
-    out = np.zeros(len(idx), dtype=bool)
-    for i, nb in enumerate(tree.query_ball_point(points[idx], radius)):
-        if len(nb) < 5:
-            continue
-        q = near[nb] - near[nb].mean(axis=0)
-        w, vec = np.linalg.eigh(q.T @ q)
-        out[i] = abs(vec[2, 0]) > normal_z
-    return out
+        return find_crotch(self)
 
 
 def _uncovered(cloud: np.ndarray, meshed: np.ndarray, h: float, rp: ReconstructParams) -> str:

@@ -96,3 +96,4 @@ def test_the_crotch_is_not_a_stray_face_when_a_hole_takes_it(average_path, landm
     scan = prepare_scan(path)
     assert scan.crotch_height < z - 100.0, scan.crotch_height
     assert abs(scan.crotch_height - clean.crotch_height) < 60.0, (scan.crotch_height, clean.crotch_height)
+    assert clean.crotch_found and not scan.crotch_found  # a fallback: crotch_height and crotch_length are missing
