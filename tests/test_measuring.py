@@ -168,3 +168,43 @@ def test_arm_girths_are_ordered_and_in_survey_ranges(measured):
         assert 0.8 * 142 / 1627 <= v("wrist_girth") / st <= 1.2 * 168 / 1627
         assert v("shoulder_to_elbow") == pytest.approx(0.56 * v("shoulder_to_wrist"))
         assert 0.28 <= v("shoulder_to_wrist") / st <= 0.40
+
+
+def test_crotch_length_matches_trimesh_midsagittal_section(measured):
+    """The crotch length is the taut length of trimesh's own section by the
+    vertical plane through the waist points, below the waist and cut at the
+    crotch height: the convex hull of that arc, less its chord, within 1 %;
+    front + back is the whole, each above its straight chord; and the shoulder
+    to armpit depth is the landmarks' height difference."""
+    import shapely.geometry as sg
+
+    for name, (r, ms) in measured.items():
+        s, lm = r.scan, r.landmarks
+        a, b = np.asarray(lm["front_waist"].position), np.asarray(lm["back_waist"].position)
+        n = np.cross(b - a, (0.0, 0.0, 1.0))
+        mesh = trimesh.Trimesh(s.vertices, s.faces, process=False)
+        sec = mesh.section(plane_origin=0.5 * (a + b), plane_normal=n / np.linalg.norm(n))
+        u = (b - a)[:2] / np.linalg.norm((b - a)[:2])
+        # in the plane: (along the waist-to-waist direction, height); the loop below the waists, cut at the crotch
+        polys = [sg.Polygon(np.column_stack([(q[:, :2] - a[:2]) @ u, q[:, 2]])).buffer(0) for q in sec.discrete
+                 if len(q) > 3]
+        body = max(polys, key=lambda p: p.area if p.contains(sg.Point(0.5 * np.linalg.norm((b - a)[:2]), a[2] - 50))
+                   else 0.0)
+        top = min(a[2], b[2])
+        cut = body.intersection(sg.box(-1e4, s.crotch_height, 1e4, top))
+        cut = max(getattr(cut, "geoms", [cut]), key=lambda g: g.area)
+        # the hull's top edge (the chord between the section's ends at the waists' height) is not part of the
+        # tape; the lift to the higher waist point is
+        ends = np.asarray(cut.exterior.coords)
+        ends = ends[np.abs(ends[:, 1] - top) < 1e-6]
+        chord = float(np.ptp(ends[:, 0]))
+        expected = cut.convex_hull.length - chord + abs(a[2] - b[2])
+        v = ms.value
+        assert v("crotch_length") == pytest.approx(expected, rel=0.01), (name, v("crotch_length"), expected)
+        assert v("crotch_length") == pytest.approx(v("crotch_length_front") + v("crotch_length_back"))
+        for part, end in (("crotch_length_front", a), ("crotch_length_back", b)):
+            assert v(part) > np.hypot(end[2] - s.crotch_height, 0.0), (name, part)
+        assert v("crotch_length_front") > 0.3 * v("crotch_length") and v("crotch_length_back") > 0.3 * v("crotch_length")
+        for side in ("left", "right"):
+            d = lm[f"shoulder_{side}"].position[2] - lm[f"axilla_{side}"].position[2]
+            assert ms.measurements["shoulder_to_armpit"].sides[side] == pytest.approx(d)

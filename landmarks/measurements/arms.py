@@ -199,3 +199,12 @@ def shoulder_to_wrist(ctx):
     v, sides = ctx.bilateral(lambda s: _wrist(ctx, s)[0])
     return Taken(v, "along the arm's axis from the shoulder point to the wrist", ("shoulder_left", "shoulder_right"),
                  sides)
+
+
+@measurement("shoulder_to_armpit", "length", seamly2d="arm_shoulder_tip_to_armfold_line", bilateral=True)
+def shoulder_to_armpit(ctx):
+    """Shoulder to armpit level (armscye depth on the arm): vertical distance
+    from the shoulder point down to the axilla level on the same side."""
+    v, sides = ctx.bilateral(lambda s: ctx.p(f"shoulder_{s}")[2] - ctx.p(f"axilla_{s}")[2])
+    return Taken(v, "shoulder point height minus axilla height",
+                 ("shoulder_left", "axilla_left", "shoulder_right", "axilla_right"), sides)

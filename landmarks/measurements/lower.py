@@ -1,6 +1,6 @@
 """Measurements of the lower body, for skirts and trousers: stature and the
-heights of the hip, the crotch and the knee, waist to knee and to floor, and
-the thigh, knee, calf and ankle girths.
+heights of the hip, the crotch and the knee, waist to knee and to floor, the
+crotch length, and the thigh, knee, calf and ankle girths.
 
 The legs are found on horizontal sections of the scan below the crotch,
 every :attr:`~landmarks.params.MeasureParams.leg_section_spacing_mm`: on each
@@ -9,23 +9,46 @@ centre lies within ``leg_max_offset_fraction`` of stature of the body's
 centre line and which lies wholly on its side of it.  Each girth is that loop's tape girth (convex hull), as a tape
 measure takes it; the levels follow the leg's own girth profile (the
 narrowest above the calf is the knee, the fullest below it the calf, the
-narrowest above the ankle bones the ankle).  Where the legs touch, the loops
-merge and are not taken.
+narrowest above the ankle bones the ankle).  Where the legs touch, the loop
+across both is cut at the centre line (a tape around one thigh passes between
+them there), with a warning.
+
+The crotch length is measured on the section of the scan by the vertical
+plane through the front and back waist points (the mid-sagittal plane), cut
+off just below the crotch height (thighs that touch below it are bridged
+there, as a tape passes them): the arc from the front waist down through the
+crotch to the back waist, taken taut (a tape held at both ends bridges the
+gap between the buttocks), split at its lowest point into front and back.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from surfacing import Plane
+
 from .catalogue import Missing, Taken, measurement
+from .paths import Arc
 
 #: Fewest leg sections in a search range for its smallest or largest girth to be taken.
 MIN_LEG_SECTIONS = 3
+#: The crotch length's section is cut from the scan this far below the crotch
+#: and above the waist points (mm), and resampled every CROTCH_STEP_MM where cut at the crotch.
+CROTCH_CUT_BELOW_MM = 100.0
+CROTCH_CUT_ABOVE_MM = 20.0
+CROTCH_STEP_MM = 2.0
+#: A section's straight span whose middle lies further than this off the scan bridges a hole (mm).
+HOLE_OFF_SURFACE_MM = 2.0
+#: Points sampled along the crotch arc to find its lowest point; the crotch
+#: point is the middle of the arc's samples within CROTCH_BOTTOM_MM of it (mm).
+CROTCH_ARC_SAMPLES = 2000
+CROTCH_BOTTOM_MM = 1.0
 
 
-def _leg_profile(ctx) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """{side: (heights, tape girths)} of each leg, from the ankle up to just
-    below the crotch; NaN where that side has no separate leg loop."""
+def _leg_profile(ctx) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """{side: (heights, tape girths, split)} of each leg, from the ankle up to
+    just below the crotch; NaN where that side has no leg loop; split where
+    the legs touch and the loop across both is cut at the centre line."""
     from surfacing import horizontal_sections
     from surfacing.hull import hull_perimeters
 
@@ -42,7 +65,7 @@ def _leg_profile(ctx) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     out = {}
     for side, sgn in (("left", 1.0), ("right", -1.0)):
         g = np.full(len(secs), np.nan)
-        picked = {}
+        picked, split = {}, set()
         for i, s in enumerate(secs):
             # a leg's own loop lies wholly on its side (thighs that touch make one loop across the centre line)
             loops = [lp for lp in s.loops if sgn * (s.plane.to_world(lp.centroid[None])[0][0] - cx) < far
@@ -51,22 +74,54 @@ def _leg_profile(ctx) -> dict[str, tuple[np.ndarray, np.ndarray]]:
                 lp = max(loops, key=lambda q: q.area)
                 if len(lp.points) >= 3:
                     picked[i] = lp.points
+            else:
+                half = _touching_half(s, cx, sgn)
+                if half is not None:
+                    picked[i] = half
+                    split.add(i)
         if picked:
             g[list(picked)] = hull_perimeters(list(picked.values()))
-        out[side] = (z, g)
+        out[side] = (z, g, np.isin(np.arange(len(secs)), list(split)))
     ctx.cache["legs"] = out
     return out
+
+
+def _touching_half(sec, cx: float, sgn: float) -> np.ndarray | None:
+    """Where the thighs touch: the half on one side (``sgn`` +1 left, -1
+    right) of the largest loop crossing the centre line x = ``cx``, cut
+    there (a tape around one thigh passes between them at the midline), as
+    (n, 2) points in the section's plane; None when no loop crosses it."""
+    from shapely.geometry import Polygon, box
+
+    best = None
+    for lp in sec.loops:
+        x = sec.plane.to_world(lp.points)[:, 0]
+        if x.min() < cx < x.max() and (best is None or lp.area > best.area):
+            best = lp
+    if best is None:
+        return None
+    w = sec.plane.to_world(best.points)
+    poly = Polygon(w[:, :2]).buffer(0)
+    lo, hi = (cx, poly.bounds[2] + 1.0) if sgn > 0 else (poly.bounds[0] - 1.0, cx)
+    cut = poly.intersection(box(lo, poly.bounds[1] - 1.0, hi, poly.bounds[3] + 1.0))
+    parts = [q for q in getattr(cut, "geoms", [cut]) if isinstance(q, Polygon) and q.area > 0]
+    if not parts:
+        return None
+    ring = np.asarray(max(parts, key=lambda q: q.area).exterior.coords)[:-1]
+    return sec.plane.to_local(np.column_stack([ring, np.full(len(ring), w[0, 2])]))
 
 
 def _extreme(ctx, side: str, lo: float, hi: float, pick: str) -> tuple[float, float]:
     """(height, girth) of the smallest ("min") or largest ("max") leg girth
     between ``lo`` and ``hi`` (fractions of stature) on one side."""
-    z, g = _leg_profile(ctx)[side]
+    z, g, split = _leg_profile(ctx)[side]
     st = ctx.body.scan.stature
     sel = (z >= lo * st) & (z <= hi * st) & np.isfinite(g)
     if sel.sum() < MIN_LEG_SECTIONS:
         raise Missing(f"no separate {side} leg between {lo * st:.0f} and {hi * st:.0f} mm")
     k = np.flatnonzero(sel)[int(np.argmin(g[sel]) if pick == "min" else np.argmax(g[sel]))]
+    if split[k]:
+        ctx.notes.append(f"the legs touch at {z[k]:.0f} mm: the {side} leg's girth is cut at the centre line")
     return float(z[k]), float(g[k])
 
 
@@ -92,6 +147,8 @@ def hip_height(ctx):
 def crotch_height(ctx):
     """Crotch height (inside leg length): vertical distance from the floor to
     the crotch."""
+    if not ctx.body.scan.crotch_found:
+        raise Missing("no crotch surface found (a hole in the scan at the crotch?)")
     return Taken(float(ctx.body.scan.crotch_height), "lowest downward-facing surface between the legs")
 
 
@@ -153,3 +210,112 @@ def ankle_girth(ctx):
     taken as a tape."""
     v, sides = ctx.bilateral(lambda s: _extreme(ctx, s, *ctx.params.ankle_range, "min")[1])
     return Taken(v, "smallest leg tape girth above the ankle bones", (), sides)
+
+
+def _above(plane: Plane, loop: np.ndarray, z: float) -> np.ndarray:
+    """The loop (n, 2) of a vertical plane cut off below the height ``z`` (the
+    largest part), resampled every ``CROTCH_STEP_MM``: thighs that touch below
+    the crotch are bridged at its height."""
+    from shapely.geometry import Polygon
+
+    q = plane.to_world(loop)
+    if q[:, 2].min() >= z:
+        return loop
+    # the plane's local y is vertical: cut in world (horizontal along the plane, z)
+    h = (q[:, :2] - q[0, :2]) @ np.asarray(plane.xdir)[:2] / np.linalg.norm(np.asarray(plane.xdir)[:2])
+    poly = Polygon(np.column_stack([h, q[:, 2]])).buffer(0)
+    lo, hi = poly.bounds[0] - 1.0, poly.bounds[2] + 1.0
+    cut = poly.intersection(Polygon([(lo, z), (hi, z), (hi, poly.bounds[3] + 1.0), (lo, poly.bounds[3] + 1.0)]))
+    part = max(getattr(cut, "geoms", [cut]), key=lambda g: g.area)
+    ring = part.exterior
+    d = np.arange(0.0, ring.length, CROTCH_STEP_MM)
+    hz = np.array([(ring.interpolate(t).x, ring.interpolate(t).y) for t in d])
+    u = np.asarray(plane.xdir)[:2] / np.linalg.norm(np.asarray(plane.xdir)[:2])
+    world = np.column_stack([q[0, 0] + hz[:, 0] * u[0], q[0, 1] + hz[:, 0] * u[1], hz[:, 1]])
+    return plane.to_local(world)
+
+
+def _largest_hole(region, q: np.ndarray, lo: float, hi: float) -> float:
+    """Longest straight span of a section's loop ``q`` (n, 3) between the
+    heights ``lo`` and ``hi`` whose middle lies off the scan's surface (a
+    bridged hole), mm; 0 when there is none.  A span of the surface itself
+    lies on its faces."""
+    import trimesh
+
+    seg = np.roll(q, -1, axis=0) - q
+    mid = q + 0.5 * seg
+    length = np.linalg.norm(seg, axis=1)
+    cand = np.flatnonzero((mid[:, 2] > lo) & (mid[:, 2] < hi) & (length > 2.0 * HOLE_OFF_SURFACE_MM))
+    if not len(cand) or region.faces is None or not len(region.faces):
+        return 0.0
+    mesh = trimesh.Trimesh(region.vertices, region.faces, process=False)
+    _, off, _ = trimesh.proximity.closest_point(mesh, mid[cand])
+    holes = length[cand][off > HOLE_OFF_SURFACE_MM]
+    return float(holes.max()) if len(holes) else 0.0
+
+
+def _crotch_arcs(ctx) -> tuple[Arc, Arc]:
+    """(front, back) arcs of the crotch length: front waist to the crotch's
+    lowest point, and on to the back waist."""
+    from .paths import arc_between
+
+    if "crotch" in ctx.cache:
+        return ctx.cache["crotch"]
+    body, p = ctx.body, ctx.params
+    scan = body.scan
+    if not scan.crotch_found:
+        raise Missing("no crotch surface found (a hole in the scan at the crotch?)")
+    a, b = ctx.p("front_waist"), ctx.p("back_waist")
+    ab = b - a
+    n = np.cross(ab, (0.0, 0.0, 1.0))
+    if np.linalg.norm(n) < 1e-6 * max(np.linalg.norm(ab), 1.0):
+        raise Missing("the front and back waist points lie one above the other")
+    plane = Plane.make(0.5 * (a + b), n, ab)
+    zc, z_hi = scan.crotch_height, max(a[2], b[2]) + CROTCH_CUT_ABOVE_MM
+    region = body.region(zc - CROTCH_CUT_BELOW_MM, z_hi)
+    lp = body.section(plane, zc - CROTCH_CUT_BELOW_MM, z_hi).torso
+    if lp is None:
+        raise Missing("the mid-sagittal plane misses the torso")
+    q = plane.to_world(lp.points)
+    if q[:, 2].min() > zc + p.crotch_max_gap_mm:
+        raise Missing("the mid-sagittal section does not reach the crotch")
+    hole = _largest_hole(region, q, zc, min(a[2], b[2]))
+    if hole > p.crotch_max_gap_mm:
+        raise Missing(f"a hole in the scan on the crotch's path ({hole:.0f} mm)")
+    curve = body.fit_loop(plane, _above(plane, lp.points, zc), "path")
+    arc = arc_between(curve, a, b, (0.0, 0.0, -1.0))
+    u = arc.params(CROTCH_ARC_SAMPLES)
+    z = curve.points3d(u)[:, 2]
+    # the crotch point: the middle of the arc's bottom (a flat one where touching thighs are bridged)
+    low = np.flatnonzero(z <= z.min() + CROTCH_BOTTOM_MM)
+    k = int(low[len(low) // 2])
+    if k in (0, len(u) - 1):
+        raise Missing("the crotch arc has no lowest point between the waists")
+    ctx.cache["crotch"] = (Arc(curve, arc.u0, float(u[k])), Arc(curve, float(u[k]), arc.u1))
+    return ctx.cache["crotch"]
+
+
+@measurement("crotch_length", "length", seamly2d="crotch_length")
+def crotch_length(ctx):
+    """Crotch length: length from the front waist point down through the
+    crotch and up to the back waist point, on the mid-sagittal plane, taken
+    as a tape held taut."""
+    f, b = _crotch_arcs(ctx)
+    return Taken(f.taut_length + b.taut_length, "taut arc of the mid-sagittal section through the crotch",
+                 ("front_waist", "back_waist"))
+
+
+@measurement("crotch_length_front", "length", seamly2d="crotch_length_f")
+def crotch_length_front(ctx):
+    """Crotch length, front: the front part of the crotch length, from the
+    front waist point to the crotch point (the middle of the arc's bottom)."""
+    return Taken(_crotch_arcs(ctx)[0].taut_length, "taut arc from the front waist to the crotch",
+                 ("front_waist",))
+
+
+@measurement("crotch_length_back", "length", seamly2d="crotch_length_b")
+def crotch_length_back(ctx):
+    """Crotch length, back: the back part of the crotch length, from the
+    crotch point (the middle of the arc's bottom) to the back waist point."""
+    return Taken(_crotch_arcs(ctx)[1].taut_length, "taut arc from the crotch to the back waist",
+                 ("back_waist",))
