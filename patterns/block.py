@@ -71,6 +71,12 @@ class BlockOptions:
             over the upper arm girth (less is a warning).
         crown_height_fraction: the sleeve crown's height, fraction of its length.
         wrist_ease_mm: added to the wrist girth at the sleeve's wrist.
+        sleeve_length_fraction, elbow_length_fraction: where the arm's
+            lengths are not measured (a hand held against the body hides the
+            wrist), the sleeve's shoulder-to-wrist and shoulder-to-elbow
+            lengths as fractions of stature, with a warning.
+        wrist_upper_arm_ratio: where the wrist girth is not measured, it is
+            this fraction of the upper arm girth, with a warning.
     """
 
     bust_ease_mm: float = 60.0
@@ -102,6 +108,9 @@ class BlockOptions:
     bicep_ease_mm: float = 40.0
     crown_height_fraction: float = 0.3
     wrist_ease_mm: float = 60.0
+    sleeve_length_fraction: float = 0.327
+    elbow_length_fraction: float = 0.183
+    wrist_upper_arm_ratio: float = 0.541
 
     def __post_init__(self) -> None:
         for k, v in asdict(self).items():
@@ -116,6 +125,12 @@ class BlockOptions:
         for k in ("skirt_back_dart_fraction", "skirt_front_dart_fraction"):
             if not 0.1 <= getattr(self, k) <= 0.95:
                 raise BlockError(f"block option {k} must be between 0.1 and 0.95")
+        for k, lo, hi in (("sleeve_length_fraction", 0.2, 0.45), ("elbow_length_fraction", 0.1, 0.3),
+                          ("wrist_upper_arm_ratio", 0.3, 0.9)):
+            if not lo <= getattr(self, k) <= hi:
+                raise BlockError(f"block option {k} must be between {lo} and {hi}")
+        if self.elbow_length_fraction >= self.sleeve_length_fraction:
+            raise BlockError("block options: elbow_length_fraction < sleeve_length_fraction")
         if not self.shoulder_dart_min_fraction <= self.shoulder_dart_max_fraction <= 1.0:
             raise BlockError("block options: shoulder_dart_min_fraction <= shoulder_dart_max_fraction <= 1")
 

@@ -31,7 +31,7 @@ SEAMLY2D_NO_SYSTEM = "998"
 
 
 def to_seamly2d(values: Mapping[str, float | None], catalogue: Mapping[str, MeasurementNames], source: str = "",
-                given_name: str = "", family_name: str = "", gender: str = "female") -> str:
+                given_name: str = "", family_name: str = "", gender: str = "female", custom: bool = False) -> str:
     """The measurements with a Seamly2D name as a Seamly2D individual
     measurement file (XML text, millimetres).
 
@@ -41,11 +41,13 @@ def to_seamly2d(values: Mapping[str, float | None], catalogue: Mapping[str, Meas
         source: where the measurements come from (written in the notes).
         given_name, family_name: written in the file's personal section.
         gender: "female", "male" or "unknown".
+        custom: the measurements without a Seamly2D name too, as custom
+            measurements named ``@id`` (:func:`valentina_names`).
 
     Returns:
         The file's text; missing measurements are left out.
     """
-    return _individual("smis", SEAMLY2D_FORMAT, values, catalogue, source, given_name, family_name, gender)
+    return _individual("smis", SEAMLY2D_FORMAT, values, catalogue, source, given_name, family_name, gender, custom)
 
 
 def to_valentina(values: Mapping[str, float | None], catalogue: Mapping[str, MeasurementNames], source: str = "",

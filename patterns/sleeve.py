@@ -2,6 +2,10 @@
 crown as long as the back and front armholes plus a stated crown ease, and
 as tall as a stated fraction of its length, its notches where the bodice's
 are, the wrist from the body plus ease, the length from shoulder to wrist.
+Where the arm's lengths or the wrist are not measured (a hand held against
+the body hides the wrist), they are estimated from stature and the upper arm
+girth (:data:`ESTIMATED`, ratios in :class:`~.block.BlockOptions`), with a
+warning.
 
 Coordinates are millimetres, x across the sleeve (the back half at x < 0,
 the front at x > 0), y up from the underarm (bicep) line; the crown's top at
@@ -27,9 +31,13 @@ from .geometry import P, Path, Segment, arc_length_to, reversed_segments, smooth
 from .labels import placed_marks
 from .part import Part
 
-#: Measurements the sleeve needs: the arm's and the bodice's (for its armholes).
-REQUIRED = tuple(dict.fromkeys(("upper_arm_girth", "wrist_girth", "shoulder_to_wrist", "shoulder_to_elbow")
-                               + BODICE_REQUIRED))
+#: Measurements the sleeve needs: the upper arm's and the bodice's (for its armholes).
+REQUIRED = tuple(dict.fromkeys(("upper_arm_girth",) + BODICE_REQUIRED))
+#: The arm's measurements the sleeve uses when given, each estimated when not:
+#: id -> (the measurement it is estimated from, the BlockOptions field of the ratio).
+ESTIMATED = {"wrist_girth": ("upper_arm_girth", "wrist_upper_arm_ratio"),
+             "shoulder_to_wrist": ("stature", "sleeve_length_fraction"),
+             "shoulder_to_elbow": ("stature", "elbow_length_fraction")}
 #: Iterations that find the crown height and the top's place.
 CROWN_ITERATIONS = 40
 #: Where the crown's middle point stands: fraction of the way from the
@@ -59,6 +67,17 @@ def _length(segs: list[Segment]) -> float:
     return float(sum(s.length for s in segs))
 
 
+def _arm(m: Mapping[str, float], o: BlockOptions) -> tuple[dict[str, float], dict[str, float]]:
+    """(the arm's measurements the sleeve is drafted from, those of them estimated)."""
+    est = {}
+    for k, (base, ratio) in ESTIMATED.items():
+        if k not in m:
+            if base not in m:
+                raise BlockError(f"the sleeve needs {k}, or {base} to estimate it from")
+            est[k] = getattr(o, ratio) * m[base]
+    return {**m, **est}, est
+
+
 def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = BlockOptions(),
                  subject: str = "") -> Block:
     """Draft the sleeve to the armholes of the bodice drafted from the same
@@ -68,13 +87,17 @@ def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = Blo
         The block of one piece, "sleeve"; ``checks`` holds the armhole and
         crown lengths (``armhole_back``, ``armhole_front``, ``crown_back``,
         ``crown_front``), ``crown_height``, ``bicep_width``, ``wrist_width``
-        and ``underarm_seams`` (mm).
+        and ``underarm_seams`` (mm), and ``estimated``: the arm's
+        measurements that were not given and were estimated (:data:`ESTIMATED`).
 
     Raises:
         BlockError: a required measurement is missing, or no crown fits the armholes.
     """
     m = required_values(values, REQUIRED, "the sleeve")
+    m.update({k: float(values[k]) for k in (*ESTIMATED, "stature")
+              if values.get(k) is not None and np.isfinite(values[k])})
     o = options
+    a, est = _arm(m, o)
     bodice = draft_block(m, o, subject)
     back, front = bodice.part("back"), bodice.part("front")
     ah_b, ah_f = back.edges["armhole"].length, front.edges["armhole"].length
@@ -90,14 +113,15 @@ def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = Blo
     cb, cf = _halves(w, h, tx)
     if w <= 0 or abs(_length(cb) - target_b) > 0.05 or abs(_length(cf) - target_f) > 0.05:
         raise BlockError("no sleeve crown fits the armholes: lower crown_height_fraction")
-    warn = []
+    warn = [f"the sleeve's {', '.join(est)} not measured: estimated ("
+            + ", ".join(f"{k} {v:.0f} mm" for k, v in est.items()) + "); check them on the body"] if est else []
     need = m["upper_arm_girth"] + o.bicep_ease_mm
     if w < need:
         warn.append(f"the sleeve is {w:.0f} mm wide at the underarm line, less than the upper arm girth plus "
                     f"ease ({need:.0f} mm): deepen the bodice's armholes (armhole_drop_mm) or lower "
                     "crown_height_fraction")
-    length = m["shoulder_to_wrist"]
-    ww = m["wrist_girth"] + o.wrist_ease_mm
+    length = a["shoulder_to_wrist"]
+    ww = a["wrist_girth"] + o.wrist_ease_mm
     y_w = h - length
     wb, wf = P(-0.5 * ww, y_w), P(0.5 * ww, y_w)
     ub, uf = P(-0.5 * w, 0.0), P(0.5 * w, 0.0)
@@ -124,7 +148,7 @@ def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = Blo
     notches += notches_at(edges["crown_back"], [crown_back_len - d * ease_b for d in nb], 1.0, o.notch_depth_mm,
                           "armhole_back")
     notches += notches_at(edges["crown_back"], [0.0], 1.0, o.notch_depth_mm, "shoulder")
-    elbow_y = h - m["shoulder_to_elbow"]
+    elbow_y = h - a["shoulder_to_elbow"]
     elbow_t = (elbow_y - 0.0) / (y_w - 0.0)
     notches += notches_at(edges["underarm_back"], [elbow_t * edges["underarm_back"].length], 1.0, o.notch_depth_mm,
                           "elbow")
@@ -133,7 +157,7 @@ def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = Blo
                         "wrist_front": wf, "elbow_centre": P(tx, elbow_y)},
                 notches=tuple(notches), grainline=grainline(tx, y_w, h),
                 label=label_lines("sleeve", subject, 2, False, TITLE), label_anchor=P(-0.25 * w, -0.25 * length),
-                quantity=2, measurements=REQUIRED, options=asdict(o))
+                quantity=2, measurements=tuple(m), options=asdict(o))
     if not part.is_valid():
         raise BlockError("the sleeve outline intersects itself: check the arm measurements")
     part, w_marks = placed_marks(part)
@@ -143,5 +167,6 @@ def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = Blo
         "crown_front": edges["crown_front"].length, "crown_ease": edges["crown_back"].length
         + edges["crown_front"].length - ah_b - ah_f, "crown_height": h, "bicep_width": w, "bicep_needed": need, "wrist_width": ww,
         "underarm_seams": [edges["underarm_back"].length, edges["underarm_front"].length],
+        "estimated": est,
     }
     return Block((part,), m, o, subject, tuple(warn), checks)

@@ -1,6 +1,8 @@
 """A block as a Valentina pattern (``.val``, format 0.8.0, which Valentina 0.7
-and Seamly2D read) whose points are formulas of the measurement names of the
-``.vit`` beside it, so that a measurement changed in Valentina moves them.
+reads) or a Seamly2D pattern (``.sm2d``, format 0.6.0, the last format the
+two programs share: Seamly2D and Valentina both read it) whose points are
+formulas of the measurement names of the measurement file beside it (``.vit``
+or ``.smis``), so that a measurement changed in the pattern CAD moves them.
 
 The formulas are first order: each point is its drafted place plus, for
 each measurement, its rate of change with that measurement (central
@@ -20,8 +22,8 @@ import numpy as np
 
 from .block import Block, BlockOptions
 
-#: Valentina pattern format version written.
-PATTERN_FORMAT = "0.8.0"
+#: Pattern file kind -> the format version written.
+PATTERN_FORMATS = {"val": "0.8.0", "sm2d": "0.6.0"}
 #: Offset of the formulas' origin below and left of the piece's, so every
 #: length Valentina draws is positive (mm).
 ORIGIN_OFFSET_MM = 3000.0
@@ -62,26 +64,32 @@ def _formula(v0: float, rate: dict[str, float], values: Mapping[str, float], nam
 
 
 def to_valentina_pattern(block: Block, draft: Callable[..., Block], values: Mapping[str, float],
-                         names: Mapping[str, str], vit_file: str, options: BlockOptions = BlockOptions()) -> str:
-    """The block as a Valentina pattern (XML text).
+                         names: Mapping[str, str], vit_file: str, options: BlockOptions = BlockOptions(),
+                         kind: str = "val") -> str:
+    """The block as a Valentina (``kind`` "val") or Seamly2D ("sm2d") pattern (XML text).
 
     Args:
         block: the drafted block (its pieces become the pattern's details).
         draft: the function that drafted it (``(values, options, subject) -> Block``).
         values: the measurements it was drafted from (those in ``names`` enter the formulas).
-        names: ``{measurement id: name in the .vit}``.
-        vit_file: the measurement file's path, as the pattern refers to it.
+        names: ``{measurement id: name in the measurement file}``.
+        vit_file: the measurement file's path, as the pattern refers to it
+            (a ``.vit`` for Valentina, a ``.smis`` for Seamly2D).
         options: the options it was drafted with.
+        kind: "val" or "sm2d" (:data:`PATTERN_FORMATS`).
     """
+    if kind not in PATTERN_FORMATS:
+        raise ValueError(f"unknown pattern kind {kind!r}: one of {', '.join(PATTERN_FORMATS)}")
     ids = [k for k in names if k in values and values[k] is not None]
     base, rate = rates(draft, {k: float(v) for k, v in values.items() if v is not None}, ids, options)
     root = ET.Element("pattern")
-    for tag, text in (("version", PATTERN_FORMAT), ("unit", "mm"), ("description", "scanblock " + (
+    for tag, text in (("version", PATTERN_FORMATS[kind]), ("unit", "mm"), ("description", "scanblock " + (
             block.subject or "block")), ("notes", "Points are first-order formulas of the measurements."),
             ("measurements", vit_file)):
         ET.SubElement(root, tag).text = text
     ET.SubElement(root, "increments")
-    ET.SubElement(root, "previewCalculations")
+    if kind == "val":  # not in format 0.6.0
+        ET.SubElement(root, "previewCalculations")
     ids_iter = iter(range(1, 1 << 30))
     for part in base.parts:
         draw = ET.SubElement(root, "draw", {"name": part.name})

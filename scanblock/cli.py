@@ -109,7 +109,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("scan", metavar="SCAN|MEASUREMENTS.json", help="a scan file or a scanblock measure JSON")
     _add_frame_options(p)
     p.add_argument("--out", required=True, help="output folder")
-    p.add_argument("--format", default="dxf,step,svg,pdf", help="comma list of dxf, step, svg, pdf, val (a Valentina pattern of formulas of the measurements, with its .vit; default dxf,step,svg,pdf)")
+    p.add_argument("--format", default="dxf,step,svg,pdf", help="comma list of dxf, step, svg, pdf, val, sm2d (a Valentina or Seamly2D pattern of formulas of the measurements, with its .vit or .smis; default dxf,step,svg,pdf)")
     p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the pieces (default 0: net block)")
     p.add_argument("--blocks", default="bodice",
                    help="comma list of bodice, skirt, torso, or all (default %(default)s); files block.*, skirt.*, "

@@ -39,9 +39,11 @@ BLOCK_FORMATS: dict[str, dict[str, Callable[[Block, str, float], None]]] = {
     "step": {"{stem}.step": lambda block, f, sa: write_block_step(block, f)},
     "svg": {"{stem}.svg": lambda block, f, sa: Path(f).write_text(to_svg(block, sa), encoding="utf-8")},
     "pdf": {"{stem}.pdf": write_pdf, "{stem}_a4.pdf": write_pdf_tiled},
-    "val": {"{stem}.val": None},  # a Valentina pattern: written by write_block_files (it needs the block's kind)
+    # patterns whose points are formulas of the measurements: written by write_block_files (they need the block's kind)
+    "val": {"{stem}.val": None},  # Valentina
+    "sm2d": {"{stem}.sm2d": None},  # Seamly2D
 }
-#: The formats ``scanblock run`` writes (a ``.val`` takes a few seconds a block: ``scanblock block --format val``).
+#: The formats ``scanblock run`` writes (a pattern takes a few seconds a block: ``scanblock block --format val,sm2d``).
 RUN_FORMATS = ("dxf", "step", "svg", "pdf")
 #: Block name (:data:`patterns.BLOCKS`) -> the stem of its files ("block" for
 #: the bodice: block.dxf, block_aama.dxf, ...).
@@ -65,15 +67,16 @@ def write_block_files(block: Block, out: str | os.PathLike, formats: list[str],
                       seam_allowance_mm: float = 0.0, stem: str = "block") -> list[Path]:
     """Write the block in the given formats (each file atomically) and
     ``STEM.json``, the files named from ``stem`` (:data:`BLOCK_STEMS`).  The
-    ``val`` format writes a Valentina pattern whose points are formulas of the
-    measurements of ``SUBJECT.vit``, which it writes beside it."""
+    ``val`` (``sm2d``) format writes a Valentina (Seamly2D) pattern whose
+    points are formulas of the measurements of ``SUBJECT.vit``
+    (``SUBJECT.smis``), which it writes beside it."""
     d = Path(out)
     files = []
     for fmt in formats:
         for name, writer in BLOCK_FORMATS[fmt].items():
             f = d / name.format(stem=stem)
-            if fmt == "val":
-                files += _write_pattern(block, f, stem)
+            if fmt in ("val", "sm2d"):
+                files += _write_pattern(block, f, stem, fmt)
                 continue
             atomic_write(f, lambda tmp, writer=writer: writer(block, tmp, seam_allowance_mm))
             files.append(f)
@@ -82,16 +85,19 @@ def write_block_files(block: Block, out: str | os.PathLike, formats: list[str],
     return files
 
 
-def _write_pattern(block: Block, f: Path, stem: str) -> list[Path]:
-    """``STEM.val`` and the ``SUBJECT.vit`` its formulas refer to."""
+def _write_pattern(block: Block, f: Path, stem: str, fmt: str) -> list[Path]:
+    """``STEM.val`` and the ``SUBJECT.vit`` its formulas refer to, or
+    ``STEM.sm2d`` and ``SUBJECT.smis``; a measurement file already there (a
+    run's) is kept: it holds every measurement, the unknown ones as custom."""
     kind = {v: k for k, v in BLOCK_STEMS.items()}[stem]
-    vit = f.parent / f"{block.subject or 'measurements'}.vit"
+    m = f.parent / f"{block.subject or 'measurements'}.{'vit' if fmt == 'val' else 'smis'}"
     names = {k: n for k, n in valentina_names(CATALOGUE).items() if k in block.measurements}
-    text = to_valentina_pattern(block, BLOCKS[kind], block.measurements, names, vit.name, block.options)
-    if not vit.exists():
-        write_text(vit, to_valentina(block.measurements, CATALOGUE, block.subject, custom=True))
+    text = to_valentina_pattern(block, BLOCKS[kind], block.measurements, names, m.name, block.options, fmt)
+    if not m.exists():
+        write = to_valentina if fmt == "val" else to_seamly2d
+        write_text(m, write(block.measurements, CATALOGUE, block.subject, custom=True))
     write_text(f, text)
-    return [f, vit]
+    return [f, m]
 
 
 def block_to_dict(block: Block, seam_allowance_mm: float = 0.0) -> dict:
@@ -146,8 +152,9 @@ def write_cad_files(result: LandmarkResult, out: str | os.PathLike, formats: lis
 
 
 def seamly2d_text(ms: MeasurementSet) -> str:
-    """The measurements as a Seamly2D individual measurement file (text)."""
-    return to_seamly2d(ms.flat(), CATALOGUE, ms.source)
+    """The measurements as a Seamly2D individual measurement file (text):
+    those Seamly2D knows by name, and the others as custom ``@id`` ones."""
+    return to_seamly2d(ms.flat(), CATALOGUE, ms.source, custom=True)
 
 
 def valentina_text(ms: MeasurementSet) -> str:

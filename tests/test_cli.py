@@ -148,10 +148,12 @@ def test_cli_measure_writes_every_file(tmp_path, average_path):
     assert data["measurements"]["bust_girth"]["kind"] == "large_girth"
     rows = out["csv"].read_text().splitlines()
     assert rows[0].startswith("id,value") and len(rows) == len(CATALOGUE) + 1
-    # the .smis: the measurements with a known name; the .vit also the others, as custom "@id" ones
+    # the .smis and the .vit: the measurements with a known name, and the others as custom "@id" ones
     known = sum(d.seamly2d is not None for d in CATALOGUE.values())
-    assert out["smis"].read_text().count("<m ") == known > 20
-    assert out["vit"].read_text().count("<m ") == len(CATALOGUE) and 'name="@bust_front"' in out["vit"].read_text()
+    assert known > 20
+    for k in ("smis", "vit"):
+        text = out[k].read_text()
+        assert text.count("<m ") == len(CATALOGUE) and 'name="@bust_front"' in text and 'name="bust_circ"' in text
     assert "<vit>" in out["vit"].read_text() and "<smis>" in out["smis"].read_text()
     fs = json.loads(out["fs"].read_text())
     assert fs["measurements"]["chest"] == pytest.approx(data["measurements"]["bust_girth"]["value"], abs=0.05)

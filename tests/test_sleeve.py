@@ -9,7 +9,7 @@ from patterns import BlockError, BlockOptions, draft_block, draft_sleeve
 from patterns.geometry import arc_length_to
 from shapes import angle_deg
 
-SLEEVED = ("female_thin", "female_average")  # the high-BMI sample's hands touch its thighs: no wrist
+SLEEVED = ("female_thin", "female_average")  # the high-BMI sample's hands touch its thighs: no wrist (below)
 
 
 @pytest.fixture(scope="module")
@@ -72,10 +72,34 @@ def test_widths_lengths_seams_and_corners(sleeves, values):
         assert np.allclose(p.edges["crown_front"].end, p.edges["crown_back"].start)
 
 
+def test_arm_lengths_not_measured_are_estimated_with_a_warning(values):
+    v = values["female_high_bmi"]
+    assert v["wrist_girth"] is None and v["shoulder_to_wrist"] is None and v["stature"] > 1000
+    o = BlockOptions()
+    b = draft_sleeve(v, subject="high")
+    p = b.part("sleeve")
+    est = b.checks["estimated"]
+    assert est == pytest.approx({"wrist_girth": o.wrist_upper_arm_ratio * v["upper_arm_girth"],
+                                 "shoulder_to_wrist": o.sleeve_length_fraction * v["stature"],
+                                 "shoulder_to_elbow": o.elbow_length_fraction * v["stature"]})
+    assert p.points["wrist_front"][0] - p.points["wrist_back"][0] == pytest.approx(est["wrist_girth"] + o.wrist_ease_mm)
+    assert p.points["top"][1] - p.points["wrist_back"][1] == pytest.approx(est["shoulder_to_wrist"])
+    assert any("not measured: estimated" in w and "shoulder_to_wrist" in w for w in b.warnings)
+    assert "shoulder_to_wrist" not in b.measurements  # what was given: drafted again, the same sleeve
+    assert draft_sleeve(b.measurements, b.options, "high").part("sleeve") == p
+    # measured ones are used as they are, and nothing is estimated
+    assert draft_sleeve(values["female_average"]).checks["estimated"] == {}
+
+
 def test_too_short_armholes_are_a_warning_and_missing_arms_an_error(values):
     tight = draft_sleeve(values["female_average"], BlockOptions(bicep_ease_mm=150.0))
     assert any("upper arm girth plus ease" in w for w in tight.warnings)
-    with pytest.raises(BlockError, match="wrist_girth"):
-        draft_sleeve(values["female_high_bmi"])
+    no_stature = {k: v for k, v in values["female_high_bmi"].items() if k != "stature"}
+    with pytest.raises(BlockError, match="shoulder_to_wrist, or stature"):
+        draft_sleeve(no_stature)
+    with pytest.raises(BlockError, match="upper_arm_girth"):
+        draft_sleeve({k: v for k, v in values["female_average"].items() if k != "upper_arm_girth"})
+    with pytest.raises(BlockError, match="sleeve_length_fraction"):
+        BlockOptions(sleeve_length_fraction=0.9)
     with pytest.raises(BlockError, match="crown_height_fraction"):
         BlockOptions(crown_height_fraction=0.9)

@@ -1,7 +1,10 @@
-"""The block as a Valentina pattern: opened and exported by Valentina's own
-command line, its pieces are scanblock's to 0.5 mm; with a measurement
-changed in the .vit, Valentina redraws them from the formulas and they are
-scanblock's new draft to 0.5 mm."""
+"""The block as a Valentina pattern (and as a Seamly2D one, in the format
+both programs read): opened and exported by Valentina's own command line,
+its pieces are scanblock's to 0.5 mm; with a measurement changed in the
+.vit, Valentina redraws them from the formulas and they are scanblock's new
+draft to 0.5 mm."""
+
+import re
 
 from pathlib import Path
 
@@ -33,16 +36,18 @@ def _match(exported: list[np.ndarray], block) -> dict[str, float]:
     return out
 
 
-@pytest.mark.parametrize("draft", [draft_block, draft_skirt], ids=["bodice", "skirt"])
-def test_valentina_draws_the_block_and_follows_a_changed_measurement(values, tmp_path, draft):
+@pytest.mark.parametrize("draft,kind", [(draft_block, "val"), (draft_skirt, "val"), (draft_block, "sm2d")],
+                         ids=["bodice", "skirt", "bodice-sm2d"])
+def test_valentina_draws_the_block_and_follows_a_changed_measurement(values, tmp_path, draft, kind):
     v = values["female_average"]
     block = draft(v, subject="female_average")
     names = {k: n for k, n in valentina_names(CATALOGUE).items() if k in block.measurements}
     assert "bust_circ" in names.values() or "hip_circ" in names.values()
     (tmp_path / "m.vit").write_text(to_valentina(block.measurements, CATALOGUE, "test", custom=True))
-    text = to_valentina_pattern(block, draft, block.measurements, names, "m.vit", block.options)
+    text = to_valentina_pattern(block, draft, block.measurements, names, "m.vit", block.options, kind)
     assert "bust_circ" in text or "hip_circ" in text  # the points are formulas of the measurements
-    pattern = tmp_path / "p.val"
+    assert re.search(r"<version>([0-9.]+)</version>", text).group(1) == {"val": "0.8.0", "sm2d": "0.6.0"}[kind]
+    pattern = tmp_path / f"p.{kind}"
     pattern.write_text(text)
     got = _match(_pieces(run_valentina_export(pattern, tmp_path / "out", tmp_path)[0]), block)
     assert set(got) == {p.name for p in block.parts}
@@ -53,3 +58,23 @@ def test_valentina_draws_the_block_and_follows_a_changed_measurement(values, tmp
     (tmp_path / "m.vit").write_text(to_valentina(v2, CATALOGUE, "test", custom=True))
     got = _match(_pieces(run_valentina_export(pattern, tmp_path / "out2", tmp_path)[0]), draft(v2))
     assert max(got.values()) < 0.5, got
+
+
+def test_block_sm2d_refers_to_a_smis_holding_every_name_its_formulas_use(values, tmp_path):
+    from lxml import etree
+
+    from scanblock.files import write_block_files
+
+    block = draft_block(values["female_average"], subject="someone")
+    files = write_block_files(block, tmp_path, ["sm2d"])
+    pattern, smis = tmp_path / "block.sm2d", tmp_path / "someone.smis"
+    assert pattern in files and smis in files
+    root = etree.parse(str(pattern)).getroot()
+    assert root.findtext("measurements") == "someone.smis" and root.findtext("version") == "0.6.0"
+    assert root.find("previewCalculations") is None  # not in format 0.6.0
+    known = {m.get("name") for m in etree.parse(str(smis)).getroot().iter("m")}
+    used = set()
+    for el in root.iter("point"):
+        used |= set(re.findall(r"[@A-Za-z_][A-Za-z0-9_]*", el.get("length", "")))
+    assert used and used <= known, used - known
+    assert any(n.startswith("@") for n in used)  # custom ones too
