@@ -5,8 +5,8 @@ stops the batch.
 For each scan ``NAME`` the folder ``OUT/NAME/`` receives ``landmarks.json``,
 ``measurements.json`` (written last: its presence marks the scan done, and a
 rerun with the same options, ``batch_options.json``, skips it), ``measurements.csv``, ``NAME.smis`` (Seamly2D), ``NAME.vit`` (Valentina) and
-``freesewing.json`` and the bodice block (``block.json``, DXF and SVG by
-default).  ``OUT/measurements.csv`` aggregates every scan's
+``freesewing.json`` and the blocks (the bodice's ``block.json``, DXF and
+SVG by default; ``--blocks`` adds the sleeve's ``sleeve.*``, the skirt's and the torso's).  ``OUT/measurements.csv`` aggregates every scan's
 measurements, shape factors and groups; ``OUT/summary.json`` lists each
 scan's status and the errors.  Workers only compute; every file is written
 atomically by the process that runs the batch, so a remote cluster needs no
@@ -32,10 +32,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from landmarks import CATALOGUE
-from patterns import BlockError, BlockOptions, draft_block
+from patterns import BLOCKS, BlockError, BlockOptions
 from surfacing import ParameterError, ScanblockError
 
-from .files import freesewing_set, seamly2d_text, valentina_text, write_block_files
+from .files import BLOCK_STEMS, freesewing_set, seamly2d_text, valentina_text, write_block_files
 from .output import atomic_write, write_json, write_text
 from .run import run_measure
 
@@ -57,6 +57,7 @@ class BatchOptions:
     overrides: tuple[str, ...] = ()
     profile: str = "none"
     block_formats: tuple[str, ...] = ("dxf", "svg")
+    blocks: tuple[str, ...] = ("bodice",)
 
 
 def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
@@ -71,7 +72,7 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
         with _one_thread():  # one scan, one core: parallelism is across scans
             res, ms = run_measure(path, units=options.units, up=options.up, facing=options.facing,
                                   config=options.config, overrides=list(options.overrides), profile=options.profile)
-            files, warn = _block_files(ms, Path(path).stem, options.block_formats)
+            files, warn = _block_files(ms, Path(path).stem, options.block_formats, options.blocks)
         return {"source": str(path), "status": "ok", "error": "", "seconds": time.perf_counter() - t0,
                 "landmarks": res.to_dict(), "measurements": ms.to_dict(), "measurements_csv": ms.to_csv(),
                 "seamly2d": seamly2d_text(ms), "valentina": valentina_text(ms), "freesewing": freesewing_set(ms), "block_files": files,
@@ -81,19 +82,24 @@ def process_scan(path: str, options: BatchOptions = BatchOptions()) -> dict:
         return {"source": str(path), "status": "error", "error": msg, "seconds": time.perf_counter() - t0}
 
 
-def _block_files(ms, subject: str, formats: tuple[str, ...]) -> tuple[dict[str, bytes], list[str]]:
-    """The bodice block's files as bytes (drafted in the worker, written by the
-    batch process); a block that cannot be drafted is a warning, not a failure."""
+def _block_files(ms, subject: str, formats: tuple[str, ...],
+                 blocks: tuple[str, ...] = ("bodice",)) -> tuple[dict[str, bytes], list[str]]:
+    """The blocks' files as bytes (drafted in the worker, written by the batch
+    process); a block that cannot be drafted is a warning, not a failure."""
     if not formats:
         return {}, []
-
-    try:
-        block = draft_block(ms.flat(), BlockOptions(), subject)
-    except BlockError as exc:
-        return {}, [f"no bodice block: {exc}"]
-    with tempfile.TemporaryDirectory(prefix="scanblock_block_") as d:
-        files = write_block_files(block, d, list(formats))
-        return {f.name: f.read_bytes() for f in files}, list(block.warnings)
+    out, warnings = {}, []
+    for name in blocks:
+        try:
+            block = BLOCKS[name](ms.flat(), BlockOptions(), subject)
+        except BlockError as exc:
+            warnings.append(f"no {name} block: {exc}")
+            continue
+        warnings += [f"{name} block: {w}" for w in block.warnings]
+        with tempfile.TemporaryDirectory(prefix="scanblock_block_") as d:
+            files = write_block_files(block, d, list(formats), stem=BLOCK_STEMS[name])
+            out.update({f.name: f.read_bytes() for f in files})
+    return out, warnings
 
 
 def expand_inputs(inputs: list[str]) -> tuple[list[Path], list[tuple[str, str]]]:

@@ -112,8 +112,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--format", default="dxf,step,svg,pdf", help="comma list of dxf, step, svg, pdf, val, sm2d (a Valentina or Seamly2D pattern of formulas of the measurements, with its .vit or .smis; default dxf,step,svg,pdf)")
     p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the pieces (default 0: net block)")
     p.add_argument("--blocks", default="bodice",
-                   help="comma list of bodice, skirt, torso, or all (default %(default)s); files block.*, skirt.*, "
-                        "torso.*")
+                   help="comma list of bodice, sleeve, skirt, torso, or all (default %(default)s); files block.*, "
+                        "sleeve.*, skirt.*, torso.*")
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                    help="a block option, e.g. --option bust_ease_mm=70 (see patterns.BlockOptions)")
 
@@ -161,7 +161,9 @@ def _parser() -> argparse.ArgumentParser:
     _add_frame_options(p)
     _add_method_options(p)
     p.add_argument("--block-format", default="dxf,svg",
-                   help="bodice block files per scan: comma list of dxf, step, svg, pdf, or none (default %(default)s)")
+                   help="block files per scan: comma list of dxf, step, svg, pdf, or none (default %(default)s)")
+    p.add_argument("--blocks", default="bodice",
+                   help="comma list of bodice, sleeve, skirt, torso, or all (default %(default)s)")
 
     p = sub.add_parser("grade", help="a size chart from a batch's measurements, and the blocks graded in every size",
                        description="Make a size chart from a scanblock batch folder (or its measurements.csv): the "
@@ -174,7 +176,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--chart", metavar="CSV", help="your size chart: a 'size' column, then measurement IDs")
     p.add_argument("--sizes", type=int, default=5, help="number of sizes of the chart (2-9, default %(default)s)")
     p.add_argument("--key", default="bust_girth", help="the measurement the sizes are spaced on (default %(default)s)")
-    p.add_argument("--blocks", default="bodice", help="comma list of bodice, skirt, torso, or all (default %(default)s)")
+    p.add_argument("--blocks", default="bodice",
+                   help="comma list of bodice, sleeve, skirt, torso, or all (default %(default)s)")
     p.add_argument("--seam-allowance", type=float, default=0.0, help="mm around the pieces (default 0: net)")
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                    help="a block option, e.g. --option bust_ease_mm=70 (see patterns.BlockOptions)")

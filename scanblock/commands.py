@@ -141,7 +141,8 @@ def _cmd_batch(args) -> int:
     from .options import method_setup
 
     fmts = () if args.block_format.strip().lower() == "none" else tuple(parse_formats(args.block_format))
-    opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile, fmts)
+    opts = BatchOptions(args.units, args.up, args.facing, args.config, tuple(args.set), args.profile, fmts,
+                        _block_kinds(args.blocks))
     method_setup(opts.config, opts.overrides, opts.profile)  # bad parameters fail before any scan
     s = run_batch(args.inputs, args.out, args.workers, args.scheduler, opts, progress=not args.no_progress)
     c = s.to_dict()["counts"]

@@ -82,13 +82,16 @@ def run_measure(path: str | os.PathLike, **kwargs) -> tuple[LandmarkResult, Meas
 
 def draft_blocks(ms: MeasurementSet, subject: str) -> tuple[dict[str, Block], list[str]]:
     """(blocks, warnings): every block of :data:`patterns.BLOCKS` that the
-    measurements make, by name, and why each other one cannot be drafted."""
+    measurements make, by name; why each other one cannot be drafted, and
+    each drafted one's own warnings (an estimated sleeve length, ...)."""
     blocks, warnings = {}, []
     for name, draft in BLOCKS.items():
         try:
             blocks[name] = draft(ms.flat(), BlockOptions(), subject)
         except BlockError as exc:
             warnings.append(f"no {name} block: {exc}")
+            continue
+        warnings += [f"{name} block: {w}" for w in blocks[name].warnings]
     return blocks, warnings
 
 

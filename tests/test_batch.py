@@ -181,3 +181,13 @@ def test_a_killed_batch_leaves_no_workers(scans, tmp_path):
     main.wait(timeout=30)
     gone, alive = psutil.wait_procs(kids, timeout=10)
     assert not alive, [p.pid for p in alive]
+
+
+def test_batch_writes_the_blocks_asked_for(measurement_sets):
+    from scanblock.batch import _block_files
+
+    files, warnings = _block_files(measurement_sets["female_high_bmi"], "hb", ("svg",), ("bodice", "sleeve", "skirt"))
+    assert {"block.svg", "block.json", "sleeve.svg", "sleeve.json", "skirt.svg", "skirt.json"} <= set(files)
+    assert json.loads(files["sleeve.json"])["checks"]["estimated"]  # its hands hide the wrists: estimated, and said
+    assert any(w.startswith("sleeve block: ") and "estimated" in w for w in warnings)
+    assert _block_files(measurement_sets["female_thin"], "t", ())[0] == {}

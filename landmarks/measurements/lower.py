@@ -295,7 +295,7 @@ def _crotch_arcs(ctx) -> tuple[Arc, Arc]:
     return ctx.cache["crotch"]
 
 
-@measurement("crotch_length", "length", seamly2d="crotch_length")
+@measurement("crotch_length", "length", seamly2d="crotch_length", freesewing="crossSeam")
 def crotch_length(ctx):
     """Crotch length: length from the front waist point down through the
     crotch and up to the back waist point, on the mid-sagittal plane, taken
@@ -305,7 +305,7 @@ def crotch_length(ctx):
                  ("front_waist", "back_waist"))
 
 
-@measurement("crotch_length_front", "length", seamly2d="crotch_length_f")
+@measurement("crotch_length_front", "length", seamly2d="crotch_length_f", freesewing="crossSeamFront")
 def crotch_length_front(ctx):
     """Crotch length, front: the front part of the crotch length, from the
     front waist point to the crotch point (the middle of the arc's bottom)."""
