@@ -38,6 +38,8 @@ REQUIRED = tuple(dict.fromkeys(("upper_arm_girth",) + BODICE_REQUIRED))
 ESTIMATED = {"wrist_girth": ("upper_arm_girth", "wrist_upper_arm_ratio"),
              "shoulder_to_wrist": ("stature", "sleeve_length_fraction"),
              "shoulder_to_elbow": ("stature", "elbow_length_fraction")}
+#: How the label names an estimated measurement.
+SHORT = {"wrist_girth": "wrist", "shoulder_to_wrist": "length", "shoulder_to_elbow": "elbow"}
 #: Iterations that find the crown height and the top's place.
 CROWN_ITERATIONS = 40
 #: Where the crown's middle point stands: fraction of the way from the
@@ -156,7 +158,8 @@ def draft_sleeve(values: Mapping[str, float | None], options: BlockOptions = Blo
                 points={"top": P(tx, h), "underarm_back": ub, "underarm_front": uf, "wrist_back": wb,
                         "wrist_front": wf, "elbow_centre": P(tx, elbow_y)},
                 notches=tuple(notches), grainline=grainline(tx, y_w, h),
-                label=label_lines("sleeve", subject, 2, False, TITLE), label_anchor=P(-0.25 * w, -0.25 * length),
+                label=label_lines("sleeve", subject, 2, False, TITLE)
+                + (("Estimated: " + ", ".join(SHORT[k] for k in est),) if est else ()), label_anchor=P(-0.25 * w, -0.25 * length),
                 quantity=2, measurements=tuple(m), options=asdict(o))
     if not part.is_valid():
         raise BlockError("the sleeve outline intersects itself: check the arm measurements")

@@ -85,6 +85,7 @@ def test_arm_lengths_not_measured_are_estimated_with_a_warning(values):
     assert p.points["wrist_front"][0] - p.points["wrist_back"][0] == pytest.approx(est["wrist_girth"] + o.wrist_ease_mm)
     assert p.points["top"][1] - p.points["wrist_back"][1] == pytest.approx(est["shoulder_to_wrist"])
     assert any("not measured: estimated" in w and "shoulder_to_wrist" in w for w in b.warnings)
+    assert p.label[-1] == "Estimated: wrist, length, elbow" and len(b.warnings) == 1  # on the piece too, placed
     assert "shoulder_to_wrist" not in b.measurements  # what was given: drafted again, the same sleeve
     assert draft_sleeve(b.measurements, b.options, "high").part("sleeve") == p
     # measured ones are used as they are, and nothing is estimated
