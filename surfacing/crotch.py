@@ -11,7 +11,8 @@
 
 The first is the crotch unless the thighs touch above it: the section
 ``crotch_contact_mm`` above it is notched by ``crotch_notch_mm`` at the
-midline.  Then the crotch is the second, sought above the first.  On real
+midline.  Then the crotch is the second, sought above the first, if it lies
+at least ``crotch_min_rise_mm`` above it.  On real
 scans (CAESAR women in shorts, re-meshed) the thighs touch below the crotch
 on most bodies; the evidence is in ``docs/parameters.md``.  Where there is
 no downward surface (a scanner hole takes the crotch, its sections bridged)
@@ -38,18 +39,28 @@ def find_crotch(scan) -> tuple[float, bool]:
     if not _notched(scan, zf + scan.params.crotch_contact_mm):
         return zf, True
     zn = thighs_apart(scan, zf)
-    return (zf if zn is None else max(zf, zn)), True
+    if zn is None or zn - zf < scan.params.crotch_min_rise_mm:  # a narrow perineum's notch, not touching thighs
+        return zf, True
+    return zn, True
 
 
 def _notched(scan, z: float) -> bool:
     """Is the horizontal section at height ``z`` notched at the midline by
     ``crotch_notch_mm`` (front and back together), as touching thighs are?"""
-    from .sections import SectionParams, _plane_family_loops
-
-    (pl, loops), = _plane_family_loops(scan, np.array([0.0, 0.0, 1.0]), np.array([z]), np.array([1.0, 0.0, 0.0]),
-                                       SectionParams())
-    n = midline_notches([pl.to_world(lp.points) for lp in loops])
+    n = midline_notches(_loops(scan, np.array([z]))[0])
     return n is not None and n[0] + n[1] >= scan.params.crotch_notch_mm
+
+
+def _loops(scan, z: np.ndarray) -> list[list[np.ndarray]]:
+    """The chains of the horizontal sections at heights ``z`` ((n, 3) each;
+    an open one, cut through a hole, taken as if closed), per height; none
+    for a point cloud."""
+    from .slicing import slice_mesh
+
+    if scan.faces is None:
+        return [[] for _ in z]
+    chains = slice_mesh(scan.vertices, scan.faces, np.array([0.0, 0.0, 1.0]), np.asarray(z, dtype=float))
+    return [[p for p, _ in ch if len(p) >= 3] for ch in chains.by_plane(len(z))]
 
 
 def downward_surface(scan) -> float | None:
@@ -119,18 +130,15 @@ def thighs_apart(scan, above: float | None = None) -> float | None:
     apart at the mid-sagittal plane: no loop crosses it, or its front and back
     notches there (:func:`midline_notches`) add up to ``crotch_notch_mm``.
     None when no level qualifies (or every level does: no torso in range)."""
-    from .sections import SectionParams, _plane_family_loops
-
     p = scan.params
     lo, hi = p.crotch_range
     bottom = lo * scan.stature if above is None else max(lo * scan.stature, above)
     z = np.arange(hi * scan.stature, bottom, -p.crotch_step_mm)[::-1]
     if not len(z):
         return None
-    fam = _plane_family_loops(scan, np.array([0.0, 0.0, 1.0]), z, np.array([1.0, 0.0, 0.0]), SectionParams())
     apart = []
-    for pl, loops in fam:
-        n = midline_notches([pl.to_world(lp.points) for lp in loops])
+    for loops in _loops(scan, z):
+        n = midline_notches(loops)
         apart.append(n is None or n[0] + n[1] >= p.crotch_notch_mm)
     apart = np.array(apart)
     if apart.all() or not apart.any():

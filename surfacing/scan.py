@@ -40,6 +40,9 @@ class ScanParams(Params):
             the back by at least this together, mm (see :mod:`surfacing.crotch`).
         crotch_contact_mm: the thighs touch above the lowest downward-facing
             surface when the section this far above it is so notched, mm.
+        crotch_min_rise_mm: the notch's level is the crotch only this far or
+            more above the lowest downward-facing surface, mm (a narrow
+            perineum is notched for a few centimetres above the crotch).
         crotch_step_mm: the sections searched for that notch are this far apart, mm.
         crotch_fallback: crotch height as a fraction of stature when none is found.
         check_person: reject geometry that is not a standing person.
@@ -55,6 +58,7 @@ class ScanParams(Params):
     crotch_cluster_mm: float = param(10.0, ge=0.0, le=200.0)
     crotch_notch_mm: float = param(60.0, gt=0.0, le=500.0)
     crotch_contact_mm: float = param(40.0, gt=0.0, le=300.0)
+    crotch_min_rise_mm: float = param(50.0, ge=0.0, le=300.0)
     crotch_step_mm: float = param(2.0, gt=0.0, le=50.0)
     crotch_fallback: float = param(0.47, gt=0.0, lt=1.0)
     check_person: bool = param(True)
