@@ -38,6 +38,9 @@ from .measurements import (
     measure,
 )
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
+from .parametric import ParametricTorso
+from .torso_template import from_measurements, template_torso
+from .dressform import dress_form, solid_volume, write_dress_form, write_stl
 
 __all__ = [
     "CATALOGUE", "ISO_TOLERANCE_MM", "MEASUREMENT_SCHEMA", "MeasureParams", "Measurement", "MeasurementDef",
@@ -46,4 +49,6 @@ __all__ = [
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
     "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
     "parse_assignments", "BodySurfaceParams", "Missing", "Taken", "body_surfaces", "cad_document",
+    "ParametricTorso", "from_measurements", "template_torso", "dress_form", "solid_volume", "write_dress_form",
+    "write_stl",
 ]

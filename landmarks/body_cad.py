@@ -68,6 +68,24 @@ def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfacePara
     if not fn.found:
         return out
     top = fn.position[2]
+    cuts, cut_z = torso_cuts(result, p)
+    out["torso"] = surface_between(scan, scan.crotch_height, top, cuts, p.surface, label="torso",
+                                   cut_from_z=cut_z)
+    neck = result.curves.get("neck_min_girth")
+    if neck is not None:
+        zmax = float(neck.points3d(np.linspace(0, 1, 64, endpoint=False))[:, 2].max()) + p.neck_above_min_girth_mm
+        start = out["torso"].z_range[1] - p.surface.margin_mm  # its first section is the torso's last
+        if zmax - start > MIN_SECTIONS * p.surface.section_spacing_mm:
+            out["neck"] = surface_between(scan, start, zmax, (), p.surface, label="neck")
+    return out
+
+
+def torso_cuts(result: LandmarkResult, p: BodySurfaceParams = BodySurfaceParams()) -> tuple[tuple[Plane, ...], float]:
+    """(the planes the arms are cut off at, the height above which they cut):
+    each armscye curve's plane, from ``arm_cut_below_axilla_mm`` below where
+    the arm separates from the torso (the study's axilla) up."""
+    lm = result.landmarks
+    top = lm["front_neck"].position[2] if lm["front_neck"].found else result.scan.stature
     cuts = []
     for side, sign in (("left", 1.0), ("right", -1.0)):
         c = result.curves.get(f"armscye_{side}")
@@ -78,15 +96,7 @@ def body_surfaces(result: LandmarkResult, p: BodySurfaceParams = BodySurfacePara
     ax = list(result.temporary_axilla_z.values()) or [
         lm[f"axilla_{s}"].position[2] for s in ("left", "right") if lm[f"axilla_{s}"].found]
     cut_z = (min(ax) if ax else top) - p.arm_cut_below_axilla_mm
-    out["torso"] = surface_between(scan, scan.crotch_height, top, tuple(cuts), p.surface, label="torso",
-                                   cut_from_z=cut_z)
-    neck = result.curves.get("neck_min_girth")
-    if neck is not None:
-        zmax = float(neck.points3d(np.linspace(0, 1, 64, endpoint=False))[:, 2].max()) + p.neck_above_min_girth_mm
-        start = out["torso"].z_range[1] - p.surface.margin_mm  # its first section is the torso's last
-        if zmax - start > MIN_SECTIONS * p.surface.section_spacing_mm:
-            out["neck"] = surface_between(scan, start, zmax, (), p.surface, label="neck")
-    return out
+    return tuple(cuts), cut_z
 
 
 class _ToScan:

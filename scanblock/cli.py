@@ -182,6 +182,22 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                    help="a block option, e.g. --option bust_ease_mm=70 (see patterns.BlockOptions)")
 
+    p = sub.add_parser("torso", help="a parametric torso and dress-form solid from a scan or a measurement table",
+                       description="Build the parametric torso (control sections at the landmark levels, the scan's "
+                                   "shape between them) of a scan, or morph the template torso to a measurement "
+                                   "table (a scanblock measure JSON, .smis, .vit, FreeSewing JSON or id,value CSV); "
+                                   "edit it by measurement (--set, in order, each exact when measured again) and "
+                                   "write its parameters (torso.json), its NURBS surface (torso_surface.step), the "
+                                   "dress-form solid closed at the hip cut and the neck base (dressform.step, "
+                                   "dressform.stl) and the measurements before and after "
+                                   "(torso_measurements.json).")
+    p.add_argument("scan", metavar="SCAN|MEASUREMENTS", help="a scan file or a measurement table")
+    _add_frame_options(p)
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--set", action="append", default=[], metavar="MEASUREMENT=MM",
+                   help="an edit, e.g. --set waist_girth=700 or --set bust_height=1150 (girths: hip_girth, "
+                        "waist_girth, bust_girth, underbust_girth; heights: LEVEL_height)")
+
     p = sub.add_parser("calibrate", help="a correction profile for your scanner from reference landmark heights",
                        description="Compare landmark files (scanblock landmarks/batch output) or scans with reference "
                                    "heights and write a profile of the significant per-group offsets, as the study "

@@ -236,6 +236,18 @@ def _cmd_grade(args) -> int:
     return 0
 
 
-COMMANDS = {"sections": _cmd_sections, "grade": _cmd_grade, "run": _cmd_run, "block": _cmd_block, "landmarks": _cmd_landmarks,
+def _cmd_torso(args) -> int:
+    from .torso import parse_sets, run_torso
+
+    sets = parse_sets(args.set)
+    torso, files = run_torso(args.scan, args.out, sets, units=args.units, up=args.up, facing=args.facing)
+    if "not followed" in torso.source:
+        print(f"warning: {torso.source}")
+    for f in files:
+        print(f"wrote {f}")
+    return 0
+
+
+COMMANDS = {"sections": _cmd_sections, "torso": _cmd_torso, "grade": _cmd_grade, "run": _cmd_run, "block": _cmd_block, "landmarks": _cmd_landmarks,
              "measure": _cmd_measure, "export": _cmd_export, "report": _cmd_report, "validate": _cmd_validate,
              "calibrate": _cmd_calibrate, "batch": _cmd_batch, "defaults": _cmd_defaults, "info": _cmd_info}

@@ -194,6 +194,23 @@ def _in_range(scan: Scan, z_lo: float, z_hi: float) -> np.ndarray:
     return keep
 
 
+def cut_part(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plane, ...] = (),
+             cut_from_z: float = -np.inf) -> Scan:
+    """The part of the scan a surface between two heights is made of: the faces
+    reaching between them, less what lies on the positive side of each cut plane
+    above ``cut_from_z`` (the arms at the armscye)."""
+    v = scan.vertices
+    keep = _in_range(scan, z_lo - RANGE_BAND_MM, z_hi + RANGE_BAND_MM)
+    for pl in cut_planes:
+        keep &= ((v - np.asarray(pl.origin)) @ np.asarray(pl.normal) <= 0.0) | (v[:, 2] <= cut_from_z)
+    if keep.all():
+        return scan
+    if scan.faces is not None:
+        v2, f2, cr = compact(v, scan.faces, keep, scan.face_cross)
+        return replace(scan, vertices=v2, faces=f2, face_cross=cr)
+    return replace(scan, vertices=v[keep])
+
+
 def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plane, ...] = (),
                     params: SurfaceParams = SurfaceParams(), sections: SectionParams = SectionParams(),
                     fit: FitParams = FitParams(), label: str = "torso",
@@ -214,17 +231,7 @@ def surface_between(scan: Scan, z_lo: float, z_hi: float, cut_planes: tuple[Plan
 
     if not z_hi - z_lo > MIN_SECTIONS * params.section_spacing_mm:
         raise ParameterError(f"the {label} surface range {z_lo:.0f}-{z_hi:.0f} mm is too short")
-    v = scan.vertices
-    keep = _in_range(scan, z_lo - RANGE_BAND_MM, z_hi + RANGE_BAND_MM)
-    for pl in cut_planes:
-        keep &= ((v - np.asarray(pl.origin)) @ np.asarray(pl.normal) <= 0.0) | (v[:, 2] <= cut_from_z)
-    if keep.all():
-        part = scan
-    elif scan.faces is not None:
-        v2, f2, cr = compact(v, scan.faces, keep, scan.face_cross)
-        part = replace(scan, vertices=v2, faces=f2, face_cross=cr)
-    else:
-        part = replace(scan, vertices=v[keep])
+    part = cut_part(scan, z_lo, z_hi, cut_planes, cut_from_z)
     z0, z1 = z_lo + params.margin_mm, z_hi - params.margin_mm
     every = params.section_spacing_mm / OWN_POINTS_SPACING_MM
     shared = abs(every - round(every)) < 1e-9  # the lofted heights are among the own points' sections

@@ -1,0 +1,2 @@
+"""Parameter files shipped with scanblock: the template torso
+(``torso_average.json.gz``, :func:`landmarks.torso_template.template_torso`)."""
