@@ -129,19 +129,31 @@ def test_dress_form_is_a_valid_watertight_solid_of_the_scan_volume(torsos, landm
         assert exp.More() and BRepCheck_Analyzer(shape).IsValid()
         m = trimesh.load(stl)
         assert m.is_watertight and m.volume == pytest.approx(v, rel=0.005)
+    import cadquery
+
+    assert cadquery.Solid(solid.wrapped).isValid()  # to keep modelling on in cadquery too
     with pytest.raises(ParameterError):
         write_dress_form(solid, tmp_path / "form.stl")
 
 
+def test_the_block_follows_the_edited_torso(torsos, values):
+    from patterns import BlockOptions, draft_block
+
+    t = torsos["female_average"].set("waist_girth", 700.0)
+    edited = {**values["female_average"], **{k: v for k, v in t.measure().items() if k in GIRTHS}}
+    b = draft_block(edited)
+    total = sum(p.edges["waist"].length - next(d for d in p.darts if d.name == "waist_dart").intake for p in b.parts)
+    assert 2 * total == pytest.approx(700.0 + BlockOptions().waist_ease_mm, abs=0.5)  # the block's waist: 700 + ease
+
+
 def test_a_body_from_measurements_alone(values):
-    from landmarks.torso_template import template_torso, from_measurements
+    from landmarks.torso_template import from_measurements, template_torso
 
     t, stature = template_torso()
     assert stature == pytest.approx(1600.0, abs=1.0) and "waist" in t.levels
     for name in ("female_thin", "female_high_bmi"):
         v = values[name]
-        m = from_measurements(v)
-        got = m.measure()
+        got = from_measurements(v).measure()
         for k in GIRTHS:
             assert got[k] == pytest.approx(v[k], abs=0.1), (name, k)
         for k in ("hip_height", "waist_height", "bust_height", "axilla_height"):
@@ -171,8 +183,8 @@ def test_cli_torso_writes_its_files_or_one_error_line(average_path, tmp_path):
     m = trimesh.load(out / "dressform.stl")
     assert m.is_watertight and m.volume == pytest.approx(d["volume_mm3"], rel=0.002)
     assert (out / "dressform.step").read_text(errors="replace").startswith("ISO-10303-21")
-    for bad in (["--set", "waist=7"], ["--set", "knee_girth=300"]):
+    for bad in (["--set", "waist=7"], ["--set", "knee_girth=300"], ["--set", "waist_girth"]):
         p = subprocess.run([sys.executable, "-m", "scanblock.cli", "torso", str(average_path), *bad, "--out",
                             str(tmp_path / "bad")], capture_output=True, text=True)
-        assert p.returncode == 2 and p.stderr.startswith("scanblock: error: ") and p.stderr.count("\n") == 1
+        assert p.returncode == 2 and p.stderr.startswith("scanblock: error: ") and p.stderr.count("\n") == 1, p.stderr
         assert not (tmp_path / "bad").exists()
