@@ -21,15 +21,12 @@ def main() -> None:
     from dataclasses import replace
 
     import scanblock
-    from landmarks import body_surfaces
-    from landmarks.parametric import ParametricTorso, level_heights
+    from landmarks.torso_scan import torso_from_result
     from landmarks.torso_template import write_template
 
     scan = scanblock.prepare_scan(ROOT / "examples" / "data" / "female_average.ply")
     result = scanblock.find_landmarks(scan)
-    ms = scanblock.measure(result)
-    torso = ParametricTorso.from_surface(body_surfaces(result)["torso"], level_heights(result, ms), n_points=160,
-                                         row_mm=4.0, source="female_average.ply")
+    torso = torso_from_result(result, scanblock.measure(result), n_points=160, row_mm=4.0)
     write_template(replace(torso, source="female_average.ply (scanblock sample)"), scan.stature, args.out)
     print(f"wrote {args.out} ({Path(args.out).stat().st_size // 1024} KB)")
 

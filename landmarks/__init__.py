@@ -39,6 +39,7 @@ from .measurements import (
 )
 from .results import LANDMARK_IDS, LANDMARK_SCHEMA, Correction, Landmark, ShapeFactors
 from .parametric import ParametricTorso
+from .torso_scan import torso_from_result
 from .torso_template import from_measurements, template_torso
 from .dressform import dress_form, solid_volume, write_dress_form, write_stl
 
@@ -49,6 +50,6 @@ __all__ = [
     "Landmark", "LandmarkParams", "LandmarkResult", "NeckParams", "Profile", "ShapeFactors",
     "ShapeParams", "StackParams", "WaistParams", "builtin_profiles", "find_landmarks", "load_profile",
     "parse_assignments", "BodySurfaceParams", "Missing", "Taken", "body_surfaces", "cad_document",
-    "ParametricTorso", "from_measurements", "template_torso", "dress_form", "solid_volume", "write_dress_form",
+    "ParametricTorso", "torso_from_result", "from_measurements", "template_torso", "dress_form", "solid_volume", "write_dress_form",
     "write_stl",
 ]

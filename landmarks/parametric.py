@@ -40,6 +40,10 @@ LEVELS = {"hip": "hip_height", "high_hip": None, "waist": "waist_height", "under
 TOP_HEIGHT = "front_neck_height"
 #: The measurement ID of the girth at each level (others: :meth:`ParametricTorso.girth`).
 GIRTHS = {"hip_girth": "hip", "waist_girth": "waist", "bust_girth": "bust", "underbust_girth": "underbust"}
+#: The section fits of the torso's surfaces leave this fraction of the measured
+#: noise variance (:class:`surfacing.surface.SurfaceParams`; the body surfaces' 0.05
+#: smooths the samples' sections 0.1 mm past the round trip's 1.5 mm, docs/torso.md).
+NOISE_FACTOR = 0.01
 #: Format of the parameter file.
 TORSO_SCHEMA = "scanblock.torso/0.1"
 #: The torso starts this far below its lowest level (the hip), mm: the dress form's hip cut.
@@ -49,8 +53,7 @@ MIN_LEVEL_GAP_MM = 15.0
 #: Triangle mesh of the surface for measuring: points around and rows per mm of height.
 MESH_AROUND = 360
 MESH_ROW_MM = 2.0
-#: Rows closer than this fraction of their median spacing are one; the surface's
-#: knots are at least this many median row spacings apart in height.
+#: Rows closer than this fraction of their median spacing are one; knots at least this many spacings apart.
 ROW_MIN_GAP = 0.25
 KNOTS_PER_ROWS = 2.0
 #: Iterations of an edit by measurement (each measures again and corrects).
@@ -71,6 +74,11 @@ class ParametricTorso:
             over the interpolated section's RMS radius.
         row_offsets: (r, 2) each row's centroid minus the interpolated one, mm.
         source: what it was made from.
+        offsets: {measurement ID: scanblock's measurement of the scan minus
+            the torso's own girth}: the torso's sections have the arms cut at
+            the armscye planes, the bust girth at the armpit lines (+20 mm on
+            the average sample); :meth:`measure` and :meth:`set` speak
+            scanblock's measurements.
         surface: lofting parameters.
     """
 
@@ -82,31 +90,10 @@ class ParametricTorso:
     row_detail: np.ndarray
     row_offsets: np.ndarray
     source: str = ""
-    surface: SurfaceParams = field(default_factory=lambda: SurfaceParams(u_ctrl=160, v_knot_spacing_mm=4.0))
+    offsets: dict = field(default_factory=dict)
+    surface: SurfaceParams = field(default_factory=lambda: SurfaceParams(section_noise_factor=NOISE_FACTOR))
 
     # --- made from ---------------------------------------------------------------
-
-    @classmethod
-    def from_result(cls, result, measurements=None, n_points: int = 320) -> ParametricTorso:
-        """From a landmark result: its torso surface (:func:`landmarks.body_surfaces`)
-        and the heights of its levels (:func:`level_heights`).
-
-        Args:
-            result: a :func:`landmarks.find_landmarks` result.
-            measurements: its :class:`~landmarks.MeasurementSet` (measured if None).
-            n_points: points per section.
-
-        Raises:
-            ParameterError: the result has no torso surface.
-        """
-        from .body_cad import body_surfaces
-        from .measurements import measure
-
-        ms = measure(result) if measurements is None else measurements
-        surf = body_surfaces(result).get("torso")
-        if surf is None:
-            raise ParameterError("no torso surface: the front neck point is missing")
-        return cls.from_surface(surf, level_heights(result, ms), n_points, source=result.scan.source)
 
     @classmethod
     def from_surface(cls, surf: BSplineSurface, heights: dict[str, float], n_points: int = 320,
@@ -226,10 +213,11 @@ class ParametricTorso:
         return float(self.girths([self.level_z(level)])[0])
 
     def measure(self) -> dict[str, float]:
-        """{measurement ID: value} of :data:`GIRTHS` and the levels' heights (``LEVEL_height``)."""
+        """{measurement ID: value} of :data:`GIRTHS` (the girths plus :attr:`offsets`)
+        and the levels' heights (``LEVEL_height``)."""
         names = [m for m, lv in GIRTHS.items() if lv in self.levels]
         g = self.girths([self.level_z(GIRTHS[m]) for m in names])
-        out = dict(zip(names, (float(x) for x in g)))
+        out = {m: float(x) + self.offsets.get(m, 0.0) for m, x in zip(names, g)}
         out.update({f"{lv}_height": float(z) for lv, z in zip(self.levels, self.z) if lv in LEVELS})
         return out
 
@@ -264,7 +252,7 @@ class ParametricTorso:
     def set(self, measurement: str, value: float) -> ParametricTorso:
         """An edit by measurement: a girth of :data:`GIRTHS` or a level's height (``LEVEL_height``)."""
         if measurement in GIRTHS:
-            return self.set_girth(GIRTHS[measurement], value)
+            return self.set_girth(GIRTHS[measurement], value - self.offsets.get(measurement, 0.0))
         if measurement == TOP_HEIGHT:
             return self.moved("top", value - self.level_z("top"))
         if measurement.endswith("_height") and measurement[:-7] in self.levels:
@@ -326,7 +314,8 @@ class ParametricTorso:
         r = lambda a, d=2: np.round(np.asarray(a, dtype=float), d).tolist()  # noqa: E731
         return {"schema": TORSO_SCHEMA, "source": self.source, "levels": list(self.levels), "z": r(self.z),
                 "centres": r(self.centres), "shapes": r(self.shapes), "row_at": r(self.row_at, 6),
-                "row_detail": r(self.row_detail, 4), "row_offsets": r(self.row_offsets)}
+                "row_detail": r(self.row_detail, 4), "row_offsets": r(self.row_offsets),
+                "offsets": {k: round(float(v), 3) for k, v in self.offsets.items()}}
 
     @classmethod
     def from_dict(cls, d: dict) -> ParametricTorso:
@@ -335,37 +324,14 @@ class ParametricTorso:
             raise ParameterError(f"not a scanblock torso file (schema {d.get('schema')!r}, expected {TORSO_SCHEMA})")
         a = lambda k: np.asarray(d[k], dtype=float)  # noqa: E731
         return cls(tuple(d["levels"]), a("z"), a("centres"), a("shapes"), a("row_at"), a("row_detail"),
-                   a("row_offsets"), d.get("source", ""))
+                   a("row_offsets"), d.get("source", ""), dict(d.get("offsets", {})))
 
-    def save(self, path: str | Path) -> None:
+    def save(self, path: str | Path) -> None:  # noqa: D102 -- the parameters as JSON (:meth:`to_dict`)
         Path(path).write_text(json.dumps(self.to_dict()), encoding="utf-8")
 
     @classmethod
     def load(cls, path: str | Path) -> ParametricTorso:
         return cls.from_dict(json.loads(Path(path).read_text(encoding="utf-8")))
-
-
-def level_heights(result, ms) -> dict[str, float]:
-    """{level: height (mm)} of :data:`LEVELS` that a landmark result and its
-    measurements give: the measured heights; the high hip halfway between
-    the waist and the hip; the underbust the mean of both sides' fold."""
-    from .measurements.definitions import underbust_height
-    from .measurements.measuring import Context
-    from .measurements import Missing
-    from .params import MeasureParams
-
-    out = {lv: ms.value(m) for lv, m in LEVELS.items() if m is not None and ms.value(m) is not None}
-    if "hip" in out and "waist" in out:
-        out["high_hip"] = 0.5 * (out["hip"] + out["waist"])
-    ctx, zs = Context(result, MeasureParams()), []
-    for side in ("left", "right"):
-        try:
-            zs.append(underbust_height(ctx, side)[0])
-        except Missing:
-            pass
-    if zs:
-        out["underbust"] = float(np.mean(zs))
-    return out
 
 
 def _centroid(p: np.ndarray) -> np.ndarray:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from landmarks import CATALOGUE
 from landmarks.parametric import ParametricTorso
+from landmarks.torso_scan import torso_from_result
 from surfacing import ParameterError, ScanNotFoundError
 
 from .options import measurement_values
@@ -92,7 +93,7 @@ def run_torso(source: str, out: str | os.PathLike, sets: list[tuple[str, float]]
         torso = from_measurements(read_measurement_table(src))
     else:
         res, ms = run_measure(source, **scan_kwargs)
-        torso = ParametricTorso.from_result(res, ms)
+        torso = torso_from_result(res, ms)
     before = torso.measure()
     for name, value in sets:
         torso = torso.set(name, value)

@@ -9,13 +9,14 @@ import trimesh
 from scipy.spatial import ConvexHull
 
 from landmarks.parametric import GIRTHS, ParametricTorso
+from landmarks.torso_scan import torso_from_result
 from surfacing import ParameterError
 from surfacing.surface import own_points
 
 
 @pytest.fixture(scope="module")
 def torsos(landmark_results, measurement_sets):
-    return {k: ParametricTorso.from_result(r, measurement_sets[k]) for k, r in landmark_results.items()}
+    return {k: torso_from_result(r, measurement_sets[k]) for k, r in landmark_results.items()}
 
 
 def _trimesh_girth(t: ParametricTorso, z: float) -> float:
@@ -42,7 +43,7 @@ def test_round_trip_reproduces_the_scan_torso(torsos, landmark_results):
         surf = t.to_surface()
         own = own_points(r.scan, t.z[0], t.z[-1])
         dev = surf.measure_deviation(own, 5.0)
-        assert dev["p95_mm"] < 1.6 and dev["n"] > 0.85 * dev["of"], (name, dev)
+        assert dev["p95_mm"] <= 1.5 and dev["n"] > 0.85 * dev["of"], (name, dev)
         # the levels' heights are the landmarks'
         assert t.level_z("waist") == pytest.approx(r.landmarks["back_waist"].position[2])
 
@@ -53,7 +54,8 @@ def test_girth_edit_is_exact_local_and_smooth(torsos):
     e = t.set("waist_girth", 700.0)
     after = e.measure()
     assert after["waist_girth"] == pytest.approx(700.0, abs=0.1)
-    assert _trimesh_girth(e, e.level_z("waist")) == pytest.approx(700.0, abs=0.3)  # measured by another library
+    # measured by another library (the torso's own girth; the offset keeps it in scanblock's measurement)
+    assert _trimesh_girth(e, e.level_z("waist")) + e.offsets["waist_girth"] == pytest.approx(700.0, abs=0.3)
     for k in ("hip_girth", "bust_girth", "underbust_girth"):
         assert after[k] == pytest.approx(before[k], abs=0.1), k
     assert all(after[k] == before[k] for k in before if k.endswith("_height"))
@@ -188,3 +190,26 @@ def test_cli_torso_writes_its_files_or_one_error_line(average_path, tmp_path):
                             str(tmp_path / "bad")], capture_output=True, text=True)
         assert p.returncode == 2 and p.stderr.startswith("scanblock: error: ") and p.stderr.count("\n") == 1, p.stderr
         assert not (tmp_path / "bad").exists()
+
+
+def test_measurement_tables_are_read_from_every_format(values, tmp_path):
+    import json
+
+    from landmarks import CATALOGUE
+    from patterns import to_freesewing, to_seamly2d, to_valentina
+    from scanblock.torso import read_measurement_table
+
+    v = {k: x for k, x in values["female_average"].items() if x is not None}
+    (tmp_path / "a.smis").write_text(to_seamly2d(v, CATALOGUE, "t", custom=True))
+    (tmp_path / "a.vit").write_text(to_valentina(v, CATALOGUE, "t", custom=True))
+    (tmp_path / "fs.json").write_text(json.dumps(to_freesewing(v, CATALOGUE, "t")))
+    (tmp_path / "a.csv").write_text("".join(f"{k},{x}\n" for k, x in v.items()))
+    for name in ("a.smis", "a.vit", "a.csv"):
+        got = read_measurement_table(tmp_path / name)
+        assert set(got) == set(v), name
+        assert all(abs(got[k] - v[k]) <= 0.051 for k in v), name  # the XML files keep 0.1 mm
+    fs = read_measurement_table(tmp_path / "fs.json")  # FreeSewing knows fewer names
+    assert fs["waist_girth"] == pytest.approx(v["waist_girth"], abs=0.05) and "crotch_length" in fs
+    (tmp_path / "bad.txt").write_text("x")
+    with pytest.raises(ParameterError):
+        read_measurement_table(tmp_path / "bad.txt")
