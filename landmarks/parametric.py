@@ -305,7 +305,8 @@ class ParametricTorso:
                        shapes=mix(self.shapes, other.shapes),
                        row_detail=mix(self.row_detail, at(other, key, other.row_detail)),
                        row_offsets=mix(self.row_offsets, at(other, key, other.row_offsets)),
-                       source=f"blend {1 - t:g} {self.source} + {t:g} {other.source}")
+                       source=f"blend {1 - t:g} {self.source} + {t:g} {other.source}",
+                       offsets={k: mix(v, other.offsets[k]) for k, v in self.offsets.items() if k in other.offsets})
 
     # --- saved ---------------------------------------------------------------------
 
