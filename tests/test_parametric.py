@@ -81,13 +81,15 @@ def test_landmark_posture_and_blend_edits(torsos):
     shift = t.centres[k, 1] - lean.centres[k, 1]
     assert shift == pytest.approx((t.z[k] - t.level_z("waist")) * np.tan(np.radians(5.0)))
     assert lean.girth("bust") == pytest.approx(t.girth("bust"), abs=0.1)  # leaned, not reshaped
-    other = torsos["female_thin"]
-    if other.levels == t.levels:
-        half = t.blended(other, 0.5)
-        for mid in GIRTHS:
-            a, b, c = t.measure()[mid], other.measure()[mid], half.measure()[mid]
-            assert min(a, b) - 2.0 <= c <= max(a, b) + 2.0, mid
-        assert np.allclose(t.blended(other, 0.0).rows()[5][1], t.rows()[5][1])
+    other = torsos["female_high_bmi"]
+    assert other.levels == t.levels
+    half = t.blended(other, 0.5)
+    for mid in GIRTHS:
+        a, b, c = t.measure()[mid], other.measure()[mid], half.measure()[mid]
+        assert min(a, b) - 2.0 <= c <= max(a, b) + 2.0, mid
+    assert np.allclose(t.blended(other, 0.0).rows()[5][1], t.rows()[5][1])
+    with pytest.raises(ParameterError, match="same levels"):
+        t.blended(torsos["female_thin"], 0.5)  # its shoulder point lies above its front neck: no shoulder level
     with pytest.raises(ParameterError):
         t.moved("bust", 500.0)
     with pytest.raises(ParameterError):
