@@ -36,8 +36,6 @@ from surfacing.surface import BSplineSurface, SurfaceParams, loft
 #: measurement giving its height (None: derived, see :func:`level_heights`).
 LEVELS = {"hip": "hip_height", "high_hip": None, "waist": "waist_height", "underbust": None,
           "bust": "bust_height", "axilla": "axilla_height", "shoulder": "shoulder_height"}
-#: The measurement giving the top's height (the neck base).
-TOP_HEIGHT = "front_neck_height"
 #: The measurement ID of the girth at each level (others: :meth:`ParametricTorso.girth`).
 GIRTHS = {"hip_girth": "hip", "waist_girth": "waist", "bust_girth": "bust", "underbust_girth": "underbust"}
 #: The section fits of the torso's surfaces leave this fraction of the measured
@@ -253,8 +251,6 @@ class ParametricTorso:
         """An edit by measurement: a girth of :data:`GIRTHS` or a level's height (``LEVEL_height``)."""
         if measurement in GIRTHS:
             return self.set_girth(GIRTHS[measurement], value - self.offsets.get(measurement, 0.0))
-        if measurement == TOP_HEIGHT:
-            return self.moved("top", value - self.level_z("top"))
         if measurement.endswith("_height") and measurement[:-7] in self.levels:
             lv = measurement[:-7]
             return self.moved(lv, value - self.level_z(lv))

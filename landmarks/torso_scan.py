@@ -9,15 +9,19 @@ from dataclasses import replace
 import numpy as np
 
 from surfacing import ParameterError
-from surfacing.surface import SurfaceParams
+from surfacing.surface import BSplineSurface, SurfaceParams, surface_between
 
-from .body_cad import BodySurfaceParams, body_surfaces
+from .body_cad import BodySurfaceParams, torso_cuts
 from .finder import LandmarkResult
 from .measurements import MeasurementSet, Missing, measure
 from .measurements.definitions import underbust_height
 from .measurements.measuring import Context
 from .params import MeasureParams
 from .parametric import GIRTHS, LEVELS, NOISE_FACTOR, ParametricTorso
+
+#: The parametric torso reaches this far above the higher shoulder point (mm), where
+#: that is above the front neck point (the CAESAR women's shoulders, 30-40 mm above it).
+SHOULDER_TOP_MM = 20.0
 
 
 def level_heights(result: LandmarkResult, ms: MeasurementSet) -> dict[str, float]:
@@ -39,6 +43,28 @@ def level_heights(result: LandmarkResult, ms: MeasurementSet) -> dict[str, float
     return out
 
 
+def torso_surface(result: LandmarkResult) -> BSplineSurface:
+    """The torso surface the parametric torso is made from: as the body's
+    (:func:`landmarks.body_surfaces`: the arms cut off at the armscye), from
+    the crotch up to the front neck point or ``SHOULDER_TOP_MM`` above the
+    higher shoulder point, whichever is higher (the dress form's shoulders).
+
+    Raises:
+        ParameterError: no front neck point.
+    """
+    lm = result.landmarks
+    if not lm["front_neck"].found:
+        raise ParameterError("no torso surface: the front neck point is missing")
+    top = lm["front_neck"].position[2]
+    shoulders = [lm[f"shoulder_{s}"].position[2] for s in ("left", "right") if lm[f"shoulder_{s}"].found]
+    if shoulders:
+        top = max(top, max(shoulders) + SHOULDER_TOP_MM)
+    p = BodySurfaceParams(surface=SurfaceParams(section_noise_factor=NOISE_FACTOR))
+    cuts, cut_z = torso_cuts(result, p)
+    scan = result.scan
+    return surface_between(scan, scan.crotch_height, top, cuts, p.surface, label="torso", cut_from_z=cut_z)
+
+
 def torso_from_result(result: LandmarkResult, measurements: MeasurementSet | None = None,
                       n_points: int = 320, row_mm: float = 2.0) -> ParametricTorso:
     """The parametric torso of a landmark result (:func:`landmarks.find_landmarks`).
@@ -53,10 +79,7 @@ def torso_from_result(result: LandmarkResult, measurements: MeasurementSet | Non
         ParameterError: the result has no torso surface (no front neck point).
     """
     ms = measure(result) if measurements is None else measurements
-    surf = body_surfaces(result, BodySurfaceParams(surface=SurfaceParams(section_noise_factor=NOISE_FACTOR)))
-    if "torso" not in surf:
-        raise ParameterError("no torso surface: the front neck point is missing")
-    t = ParametricTorso.from_surface(surf["torso"], level_heights(result, ms), n_points, row_mm,
+    t = ParametricTorso.from_surface(torso_surface(result), level_heights(result, ms), n_points, row_mm,
                                   result.scan.source)
     own = t.measure()
     offsets = {m: ms.value(m) - own[m] for m in GIRTHS if m in own and ms.value(m) is not None}

@@ -5,8 +5,8 @@ a measurement table.
 The morph, in order: every height scaled by the stature's ratio to the
 template's (when a stature is given); each level moved to its measured
 height (``LEVEL_height``: ``hip_height``, ``waist_height``, ``bust_height``,
-``axilla_height``, ``shoulder_height``, and the top at ``front_neck_height``;
-the hip cut as far below the hip as the template's); each girth of
+``axilla_height``, ``shoulder_height``; the top and the hip cut as far from
+the shoulder and the hip as the template's, scaled); each girth of
 :data:`~landmarks.parametric.GIRTHS` set, measured again.  What the table
 does not give keeps the template's proportions.
 """
@@ -23,7 +23,7 @@ import numpy as np
 
 from surfacing import ParameterError
 
-from .parametric import GIRTHS, LEVELS, MIN_LEVEL_GAP_MM, TOP_HEIGHT, ParametricTorso
+from .parametric import GIRTHS, LEVELS, MIN_LEVEL_GAP_MM, ParametricTorso
 
 #: Rounds of setting every girth in turn.
 GIRTH_ROUNDS = 4
@@ -69,7 +69,6 @@ def from_measurements(values: Mapping[str, float | None],
     t, stature = template_torso() if template is None else template
     given = {k: float(v) for k, v in values.items() if v is not None and np.isfinite(v)}
     heights = [f"{lv}_height" for lv in LEVELS if f"{lv}_height" in given and lv in t.levels]
-    heights += [TOP_HEIGHT] if TOP_HEIGHT in given else []
     girths = [m for m in GIRTHS if m in given and GIRTHS[m] in t.levels]
     if "stature" not in given and not heights and not girths:
         raise ParameterError("the measurements give none that the torso follows: stature, "
@@ -80,7 +79,7 @@ def from_measurements(values: Mapping[str, float | None],
     # (and any measured out of order) placed between them as the template's are
     anchors, skipped = [], []
     for m in heights:
-        k = t.levels.index("top" if m == TOP_HEIGHT else m[:-7])
+        k = t.levels.index(m[:-7])
         if anchors and given[m] < anchors[-1][1] + MIN_LEVEL_GAP_MM:
             skipped.append(m)
             continue

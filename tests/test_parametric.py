@@ -88,8 +88,10 @@ def test_landmark_posture_and_blend_edits(torsos):
         a, b, c = t.measure()[mid], other.measure()[mid], half.measure()[mid]
         assert min(a, b) - 2.0 <= c <= max(a, b) + 2.0, mid
     assert np.allclose(t.blended(other, 0.0).rows()[5][1], t.rows()[5][1])
+    from dataclasses import replace
+
     with pytest.raises(ParameterError, match="same levels"):
-        t.blended(torsos["female_thin"], 0.5)  # its shoulder point lies above its front neck: no shoulder level
+        t.blended(replace(other, levels=other.levels[:-1] + ("neck",)), 0.5)
     with pytest.raises(ParameterError):
         t.moved("bust", 500.0)
     with pytest.raises(ParameterError):
@@ -162,8 +164,9 @@ def test_a_body_from_measurements_alone(values):
             assert got[k] == pytest.approx(v[k], abs=0.1), (name, k)
         for k in ("hip_height", "waist_height", "bust_height", "axilla_height"):
             assert got[k] == pytest.approx(v[k], abs=1e-6), (name, k)
-    # the thin sample's shoulder point lies above its front neck point: the top cannot follow, and says so
-    assert "front_neck_height" in from_measurements(values["female_thin"]).source
+    # a height out of order is not followed, and the torso says so
+    odd = {**values["female_thin"], "bust_height": values["female_thin"]["waist_height"] - 5.0}
+    assert "bust_height" in from_measurements(odd).source
     with pytest.raises(ParameterError, match="none that the torso follows"):
         from_measurements({"knee_girth": 350.0})
 
