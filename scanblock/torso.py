@@ -13,6 +13,7 @@ import csv
 import json
 import os
 from pathlib import Path
+from xml.etree import ElementTree as ET
 
 from landmarks import CATALOGUE
 from landmarks.parametric import ParametricTorso
@@ -36,8 +37,6 @@ def read_measurement_table(path: str | os.PathLike) -> dict[str, float]:
     by_fs = {d.freesewing: k for k, d in CATALOGUE.items() if d.freesewing}
     try:
         if ext in (".smis", ".vit"):
-            from xml.etree import ElementTree as ET
-
             out = {}
             for m in ET.parse(p).getroot().iter("m"):
                 name = m.get("name", "")
@@ -54,9 +53,7 @@ def read_measurement_table(path: str | os.PathLike) -> dict[str, float]:
             with open(p, newline="", encoding="utf-8") as fh:
                 rows = [r for r in csv.reader(fh) if r]
             return {r[0]: float(r[1]) for r in rows if r[0] in CATALOGUE and len(r) > 1 and r[1].strip()}
-    except (ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError) as exc:
-        raise ParameterError(f"{p}: not a measurement table ({exc})") from None
-    except Exception as exc:  # an XML parse error
+    except (ValueError, KeyError, TypeError, AttributeError, UnicodeDecodeError, ET.ParseError) as exc:
         raise ParameterError(f"{p}: not a measurement table ({exc})") from None
     raise ParameterError(f"{p}: a measurement table is a .json, .smis, .vit or .csv file")
 

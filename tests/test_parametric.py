@@ -216,5 +216,7 @@ def test_measurement_tables_are_read_from_every_format(values, tmp_path):
     fs = read_measurement_table(tmp_path / "fs.json")  # FreeSewing knows fewer names
     assert fs["waist_girth"] == pytest.approx(v["waist_girth"], abs=0.05) and "crotch_length" in fs
     (tmp_path / "bad.txt").write_text("x")
-    with pytest.raises(ParameterError):
-        read_measurement_table(tmp_path / "bad.txt")
+    (tmp_path / "bad.smis").write_text("<smis><m name=")
+    for bad in ("bad.txt", "bad.smis"):
+        with pytest.raises(ParameterError):
+            read_measurement_table(tmp_path / bad)
