@@ -14,6 +14,7 @@ import os
 import numpy as np
 
 from surfacing import ParameterError
+from surfacing.polygons import signed_area
 from surfacing.surface import BSplineSurface
 
 #: Sewing tolerance of the side face and its caps (mm).
@@ -93,8 +94,7 @@ def slab_volume(loops: list[tuple[float, np.ndarray]]) -> float:
     """Volume (mm^3) of a stack of horizontal loops (height, (n, 2) points):
     the trapezoid rule on their areas."""
     z = np.array([h for h, _ in loops])
-    a = np.array([0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
-                  for _, p in loops])
+    a = np.array([abs(signed_area(p)) for _, p in loops])
     return float(np.trapezoid(a, z))
 
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from surfacing import ParameterError
+from surfacing.polygons import area_centroid
 from surfacing.surface import BSplineSurface, SurfaceParams, loft
 
 #: Landmark levels of the control sections, bottom to top: name -> the
@@ -119,7 +120,7 @@ class ParametricTorso:
         zk = np.array([z for _, z in lv])
         allz = np.unique(np.concatenate([np.arange(zk[0], zk[-1], row_mm), zk]))
         secs = _sections(surf, allz, n_points)
-        cen = np.array([_centroid(p) for p in secs])
+        cen = np.array([area_centroid(p) for p in secs])
         k_idx = np.searchsorted(allz, zk)
         base = cls(tuple(n for n, _ in lv), zk, cen[k_idx], secs[k_idx] - cen[k_idx][:, None, :],
                    np.zeros((0, 2)), np.zeros((0, n_points, 2)), np.zeros((0, 2)), source)
@@ -329,13 +330,6 @@ class ParametricTorso:
     @classmethod
     def load(cls, path: str | Path) -> ParametricTorso:
         return cls.from_dict(json.loads(Path(path).read_text(encoding="utf-8")))
-
-
-def _centroid(p: np.ndarray) -> np.ndarray:
-    """Area centroid (2,) of a closed polygon (n, 2)."""
-    q = np.roll(p, -1, axis=0)
-    cr = p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]
-    return np.array([((p[:, 0] + q[:, 0]) * cr).sum(), ((p[:, 1] + q[:, 1]) * cr).sum()]) / (3.0 * cr.sum())
 
 
 def _rms(q: np.ndarray) -> np.ndarray:

@@ -74,7 +74,8 @@ class MeasureParams(Params, group="measure"):
         calf_range: (from, to) fractions of stature where the calf is sought
             (the fullest leg girth below the knee).
         crotch_max_gap_mm: the crotch length is not taken where its section
-            of the scan has a hole longer than this below the waist, mm.
+            of the scan has a hole longer than this below the waist, or does
+            not come down to within this of the crotch height, mm.
         ankle_range: (from, to) fractions of stature where the ankle is sought
             (the narrowest leg girth).
     """

@@ -19,6 +19,7 @@ from scipy.optimize import brentq
 from .fitting import FitParams, fit_open, periodic_coefficients, periodic_knots
 from .periodic import PeriodicFit, fit_periodic, fit_periodic_many
 from .hull import hull_perimeters
+from .polygons import area_centroid, signed_area
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 #: The tape girth is the hull of the curve sampled at this many points at least...
@@ -260,18 +261,12 @@ class ClosedCurve(_CurveBase):
     @cached_property
     def area(self) -> float:
         """Signed enclosed area (positive counter-clockwise), 2D curves."""
-        p = self.sample(4096)
-        x, y = p[:, 0], p[:, 1]
-        return float(0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+        return signed_area(self.sample(4096))
 
     @cached_property
     def centroid(self) -> np.ndarray:
         """Area centroid of a 2D closed curve."""
-        p = self.sample(4096)
-        x, y = p[:, 0], p[:, 1]
-        cr = x * np.roll(y, -1) - np.roll(x, -1) * y
-        a = 0.5 * cr.sum()
-        return np.array([np.sum((x + np.roll(x, -1)) * cr), np.sum((y + np.roll(y, -1)) * cr)]) / (6 * a)
+        return area_centroid(self.sample(4096))
 
     @cached_property
     def tape_length(self) -> float:

@@ -13,6 +13,7 @@ from .errors import ParameterError
 from .fitting import FitParams
 from .params import Params, param
 from .planes import Plane
+from .polygons import signed_area
 from .scan import Scan
 from .slicing import FaceCells, slab_points, slice_mesh
 
@@ -50,12 +51,6 @@ class SectionParams(Params, relations=(("slab_mm", "<=", "max_slab_mm"),)):
     self_close_fraction: float = param(0.25, ge=0.0, le=1.0)
 
 
-def _signed_area(p: np.ndarray) -> float:
-    """Shoelace area of a closed polygon (positive counter-clockwise)."""
-    x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(x[:-1] @ y[1:] - x[1:] @ y[:-1] + x[-1] * y[0] - x[0] * y[-1])
-
-
 @dataclass(frozen=True, eq=False)
 class Loop:
     """One closed loop of a section, in the plane's 2D coordinates.
@@ -75,7 +70,7 @@ class Loop:
     @cached_property
     def area(self) -> float:
         """Enclosed area (mm^2)."""
-        return abs(_signed_area(self.points))
+        return abs(signed_area(self.points))
 
     @cached_property
     def centroid(self) -> np.ndarray:
@@ -216,7 +211,7 @@ def close_chains(chains: list[tuple[np.ndarray, bool]], params: SectionParams) -
         p = lp.points
         if len(p) < params.min_loop_points or lp.length < params.min_loop_length_mm:
             continue
-        if _signed_area(p) < 0:
+        if signed_area(p) < 0:
             p = p[::-1].copy()
         out.append(Loop(p, lp.bridged, lp.gap_mm, lp.label))
     return out

@@ -30,6 +30,8 @@ ARM_MAX_MISSING = 5
 #: ends and this far around it (mm).
 ARM_REGION_MARGIN_MM = 50.0
 ARM_REGION_RADIUS_MM = 150.0
+#: Fewest arm loops below the axilla for the arm to have an axis of its own.
+MIN_ARM_LOOPS = 20
 #: Fewest sections square to the arm's axis to take its girths from.
 MIN_ARM_SECTIONS = 10
 #: The upper arm girth is sought down to this far above the elbow (mm).
@@ -65,7 +67,7 @@ def _axis(ctx, side: str) -> tuple[np.ndarray, np.ndarray]:
         lp = max(loops, key=lambda q: q.area)
         prev = sec.plane.to_world(lp.centroid[None])[0]
         pts.append(prev)
-    if len(pts) < 20:
+    if len(pts) < MIN_ARM_LOOPS:
         raise Missing(f"the {side} arm has no loops of its own below the axilla")
     # every arm_section_step_mm of height, from the shoulder point down
     pts = np.array(pts)[:: max(1, int(round(p.arm_section_step_mm / body.section_params.spacing_mm)))]

@@ -91,7 +91,7 @@ def _touching_half(sec, cx: float, sgn: float) -> np.ndarray | None:
     right) of the largest loop crossing the centre line x = ``cx``, cut
     there (a tape around one thigh passes between them at the midline), as
     (n, 2) points in the section's plane; None when no loop crosses it."""
-    from shapely.geometry import Polygon, box
+    from surfacing.polygons import largest_part_in_box
 
     best = None
     for lp in sec.loops:
@@ -101,14 +101,9 @@ def _touching_half(sec, cx: float, sgn: float) -> np.ndarray | None:
     if best is None:
         return None
     w = sec.plane.to_world(best.points)
-    poly = Polygon(w[:, :2]).buffer(0)
-    lo, hi = (cx, poly.bounds[2] + 1.0) if sgn > 0 else (poly.bounds[0] - 1.0, cx)
-    cut = poly.intersection(box(lo, poly.bounds[1] - 1.0, hi, poly.bounds[3] + 1.0))
-    parts = [q for q in getattr(cut, "geoms", [cut]) if isinstance(q, Polygon) and q.area > 0]
-    if not parts:
-        return None
-    ring = np.asarray(max(parts, key=lambda q: q.area).exterior.coords)[:-1]
-    return sec.plane.to_local(np.column_stack([ring, np.full(len(ring), w[0, 2])]))
+    (x0, y0), (x1, y1) = w[:, :2].min(axis=0) - 1.0, w[:, :2].max(axis=0) + 1.0
+    ring = largest_part_in_box(w[:, :2], (cx, y0, x1, y1) if sgn > 0 else (x0, y0, cx, y1))
+    return None if ring is None else sec.plane.to_local(np.column_stack([ring, np.full(len(ring), w[0, 2])]))
 
 
 def _extreme(ctx, side: str, lo: float, hi: float, pick: str) -> tuple[float, float]:
@@ -216,23 +211,17 @@ def _above(plane: Plane, loop: np.ndarray, z: float) -> np.ndarray:
     """The loop (n, 2) of a vertical plane cut off below the height ``z`` (the
     largest part), resampled every ``CROTCH_STEP_MM``: thighs that touch below
     the crotch are bridged at its height."""
-    from shapely.geometry import Polygon
+    from surfacing.polygons import largest_part_in_box
 
     q = plane.to_world(loop)
     if q[:, 2].min() >= z:
         return loop
-    # the plane's local y is vertical: cut in world (horizontal along the plane, z)
-    h = (q[:, :2] - q[0, :2]) @ np.asarray(plane.xdir)[:2] / np.linalg.norm(np.asarray(plane.xdir)[:2])
-    poly = Polygon(np.column_stack([h, q[:, 2]])).buffer(0)
-    lo, hi = poly.bounds[0] - 1.0, poly.bounds[2] + 1.0
-    cut = poly.intersection(Polygon([(lo, z), (hi, z), (hi, poly.bounds[3] + 1.0), (lo, poly.bounds[3] + 1.0)]))
-    part = max(getattr(cut, "geoms", [cut]), key=lambda g: g.area)
-    ring = part.exterior
-    d = np.arange(0.0, ring.length, CROTCH_STEP_MM)
-    hz = np.array([(ring.interpolate(t).x, ring.interpolate(t).y) for t in d])
+    # cut in (distance along the plane horizontally, height): the plane is vertical
     u = np.asarray(plane.xdir)[:2] / np.linalg.norm(np.asarray(plane.xdir)[:2])
-    world = np.column_stack([q[0, 0] + hz[:, 0] * u[0], q[0, 1] + hz[:, 0] * u[1], hz[:, 1]])
-    return plane.to_local(world)
+    hz = np.column_stack([(q[:, :2] - q[0, :2]) @ u, q[:, 2]])
+    (h0, _), (h1, top) = hz.min(axis=0) - 1.0, hz.max(axis=0) + 1.0
+    ring = largest_part_in_box(hz, (h0, z, h1, top), CROTCH_STEP_MM)
+    return plane.to_local(np.column_stack([q[0, :2] + ring[:, :1] * u, ring[:, 1]]))
 
 
 def _largest_hole(region, q: np.ndarray, lo: float, hi: float) -> float:

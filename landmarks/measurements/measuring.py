@@ -100,9 +100,8 @@ class Context:
     def _arm_clipped(self, c: SectionCurve, z: float) -> tuple[SectionCurve, str | None]:
         """The section cut at the armpit lines where it reaches past them
         between the waist and the axillae (see :meth:`horizontal`)."""
-        from shapely.geometry import Polygon, box
-
         from surfacing import ClosedCurve
+        from surfacing.polygons import largest_part_in_box
 
         try:
             axl, axr, w = self.p("axilla_left"), self.p("axilla_right"), float(self.p("back_waist")[2])
@@ -115,14 +114,10 @@ class Context:
         lo, hi = axr[0] - lim, axl[0] + lim
         if pts[:, 0].min() >= lo and pts[:, 0].max() <= hi:
             return c, None
-        cut = Polygon(pts[:, :2]).buffer(0).intersection(box(lo, -1e5, hi, 1e5))
-        parts = [g for g in getattr(cut, "geoms", [cut]) if isinstance(g, Polygon) and g.area > 0]
-        if not parts:
+        ring = largest_part_in_box(pts[:, :2], (lo, -1e5, hi, 1e5), ARM_CLIP_STEP_MM)
+        if ring is None:
             return c, None
-        ring = max(parts, key=lambda g: g.area).exterior
-        d = np.arange(0.0, ring.length, ARM_CLIP_STEP_MM)
-        q = np.array([[ring.interpolate(t).x, ring.interpolate(t).y, z] for t in d])
-        loop = c.plane.to_local(q)
+        loop = c.plane.to_local(np.column_stack([ring, np.full(len(ring), z)]))
         fitted = ClosedCurve.fit(loop, self.body.fit_params)
         return (SectionCurve(c.plane, fitted, "torso"),
                 f"the arms touch the torso at {z:.0f} mm: the section is cut at the armpit lines")
